@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.20)
+project(mouthpiece VERSION 0.1.0 LANGUAGES CXX)
+
+# One build for both targets. Natively it makes the core library, the
+# `mouthpiece` command-line tool and the GoogleTest suite; under `emcmake` it
+# makes the same core as an ES-module WebAssembly build with Embind bindings.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOUTHPIECE_ASAN "Build with AddressSanitizer and UBSan (native only)" OFF)
+
+# Under emcmake, CMake searches only the Emscripten sysroot; the header-only
+# dependencies live in Debian's /usr/include, so look there explicitly.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
+find_path(KISSFFT_INCLUDE_DIR kissfft.hh PATHS /usr/include/kissfft
+          NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb
+          NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+
+if(MOUTHPIECE_ASAN AND NOT EMSCRIPTEN)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(EMSCRIPTEN)
+  add_compile_options(-msimd128)
+endif()
+
+# mp_core: portable C++ (no files, threads or OS calls) shared by native and WASM.
+add_library(mp_core STATIC)
+target_include_directories(mp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(mp_core SYSTEM PUBLIC ${KISSFFT_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+target_link_libraries(mp_core PUBLIC Eigen3::Eigen)
+target_compile_definitions(mp_core PUBLIC EIGEN_MPL2_ONLY)
+if(NOT EMSCRIPTEN)
+  target_compile_options(mp_core PRIVATE -Wall -Wextra)
+endif()
+
+if(NOT EMSCRIPTEN)
+  # mp_native: what only the native tools need (audio/video files, dlib, threads).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+  pkg_check_modules(DLIB REQUIRED IMPORTED_TARGET dlib-1)
+  find_package(Threads REQUIRED)
+  add_library(mp_native STATIC)
+  target_link_libraries(mp_native PUBLIC mp_core PkgConfig::SNDFILE PkgConfig::DLIB Threads::Threads)
+  target_compile_options(mp_native PRIVATE -Wall -Wextra)
+endif()
+
+# Each module adds its portable sources to mp_core and, natively, its
+# file/thread/dlib-bound sources to mp_native.
+add_subdirectory(src/common)
+add_subdirectory(src/io)
+add_subdirectory(src/audio)
+add_subdirectory(src/aam)
+add_subdirectory(src/gp)
+add_subdirectory(src/synth)
+add_subdirectory(src/eval)
+
+if(EMSCRIPTEN)
+  add_subdirectory(src/wasm)
+else()
+  add_subdirectory(src/face)
+  add_subdirectory(src/cli)
+
+  enable_testing()
+  add_subdirectory(tests/native)
+endif()

@@ -1,0 +1,8 @@
+#pragma once
+// Every subcommand of `mouthpiece`: one function each, defined in cmd_<name>.cpp.
+// argv starts after the subcommand's name.
+namespace mp::cli {
+
+int cmdInfo(int argc, char** argv);
+
+}  // namespace mp::cli

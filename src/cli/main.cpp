@@ -1,0 +1,57 @@
+// `mouthpiece`: one command with a subcommand per stage of the pipeline.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+
+namespace {
+
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(int, char**);
+};
+
+const Command kCommands[] = {
+    {"info", "print the metadata and arrays of a model, AAM or corpus file", mp::cli::cmdInfo},
+};
+
+void printUsage(FILE* f) {
+    std::fprintf(f,
+                 "mouthpiece: speech-driven facial animation (shared GP-LVM)\n\n"
+                 "usage: mouthpiece COMMAND [ARGS...]   (mouthpiece COMMAND --help for details)\n\n"
+                 "commands:\n");
+    for (const auto& c : kCommands) std::fprintf(f, "  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        printUsage(stderr);
+        return 2;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+        printUsage(stdout);
+        return 0;
+    }
+    for (const auto& c : kCommands) {
+        if (name != c.name) continue;
+        try {
+            return c.run(argc - 2, argv + 2);
+        } catch (const mp::cli::UsageError& e) {
+            std::fprintf(stderr, "mouthpiece %s: %s\n(see: mouthpiece %s --help)\n", c.name, e.what(), c.name);
+            return 2;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "mouthpiece %s: error: %s\n", c.name, e.what());
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "mouthpiece: unknown command '%s'\n\n", name.c_str());
+    printUsage(stderr);
+    return 2;
+}

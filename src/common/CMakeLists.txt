@@ -1,0 +1,6 @@
+if(TARGET mp_native)
+  target_sources(mp_native PRIVATE
+    progress.cpp
+    parallel.cpp
+  )
+endif()

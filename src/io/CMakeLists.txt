@@ -1,0 +1,5 @@
+target_sources(mp_core PRIVATE
+  crc32.cpp
+  atomic_file.cpp
+  container.cpp
+)

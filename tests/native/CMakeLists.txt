@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary; each module adds its test file here.
+add_executable(mp_tests
+  test_container.cpp
+)
+target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
+# Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
+# and the committed fixtures through MOUTHPIECE_FIXTURES.
+target_compile_definitions(mp_tests PRIVATE
+  MP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(mp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
