@@ -2,4 +2,6 @@ target_sources(mp_core PRIVATE
   crc32.cpp
   atomic_file.cpp
   container.cpp
+  corpus.cpp
+  landmarks_csv.cpp
 )
