@@ -1,0 +1,80 @@
+// Embind bindings: the JS face of mp_core. Only marshalling lives here (JS
+// values in, C++ calls, JS values out); all behaviour is in the core modules.
+#include <emscripten/bind.h>
+#include <emscripten/emscripten.h>
+#include <emscripten/val.h>
+
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/container.hpp"
+
+namespace {
+
+using emscripten::val;
+
+// Throwing a JS value unwinds the wasm stack without running C++ destructors,
+// so the message sits in static storage rather than in a local that would leak.
+EM_JS(void, throwJsError, (const char* message), { throw new Error(UTF8ToString(message)); });
+
+// Runs a call into the core and turns any C++ exception into a JS Error carrying
+// e.what(); without this JS would see an opaque exception object instead.
+template <class F>
+auto rethrowAsJsError(F&& call) -> decltype(call()) {
+    static std::string message;
+    try {
+        return call();
+    } catch (const std::exception& e) {
+        message = e.what();
+    } catch (...) {
+        message = "unknown C++ exception";
+    }
+    // Thrown outside the handler so the C++ exception has been released.
+    throwJsError(message.c_str());
+    __builtin_unreachable();
+}
+
+// Copies a JS typed array of the given type (e.g. "Float32Array") into `out`
+// with one TypedArray.prototype.set into a view of WASM memory; `what` names
+// the argument in the error for anything else.
+template <class T>
+void copyFromJs(const val& array, const char* type, const char* what, std::vector<T>& out) {
+    if (!array.instanceof(val::global(type)))
+        throw std::invalid_argument(std::string(what) + " must be a " + type);
+    out.resize(array["length"].as<size_t>());
+    val(emscripten::typed_memory_view(out.size(), out.data())).call<void>("set", array);
+}
+
+// { meta: {key: value}, arrays: [{name, dtype, shape}] } of a container's bytes.
+val inspectContainer(const val& bytes) {
+    return rethrowAsJsError([&] {
+        std::vector<uint8_t> data;
+        copyFromJs(bytes, "Uint8Array", "inspectContainer: bytes", data);
+        const auto c = mp::io::Container::parse(data.data(), data.size());
+        val meta = val::object();
+        for (const auto& [key, value] : c.allMeta()) meta.set(key, value);
+        val arrays = val::array();
+        for (const auto& [name, a] : c.arrays()) {
+            val shape = val::array();
+            for (uint64_t d : a.shape) shape.call<void>("push", static_cast<double>(d));
+            val entry = val::object();
+            entry.set("name", name);
+            entry.set("dtype", std::string(mp::io::dtypeName(a.dtype)));
+            entry.set("shape", shape);
+            arrays.call<void>("push", entry);
+        }
+        val result = val::object();
+        result.set("meta", meta);
+        result.set("arrays", arrays);
+        return result;
+    });
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(mouthpiece) {
+    emscripten::function("inspectContainer", &inspectContainer);
+}

@@ -1,0 +1,98 @@
+// Shared by the node --test files: where things are, the WASM core, the
+// native CLI, ffmpeg, and small WAV / CSV readers.
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { loadCore } from '../../web/mouthpiece-core.mjs';
+
+export const repoRoot = fileURLToPath(new URL('../..', import.meta.url));
+
+// ../shared beside the repository, or $MOUTHPIECE_SHARED.
+export const sharedDir = process.env.MOUTHPIECE_SHARED ?? path.join(repoRoot, '..', 'shared');
+export const gridS1 = (id) => path.join(sharedDir, 'data', 'grid-s1', 'video', `${id}.mpg`);
+
+let corePromise;
+// One instance of the WASM core per test file.
+export function core() {
+  corePromise ??= loadCore();
+  return corePromise;
+}
+
+// The native `mouthpiece` command ($MOUTHPIECE_BIN, default the build/native
+// one). A missing binary is a failure, not a skip: the build comes first.
+export function nativeBin() {
+  const bin = process.env.MOUTHPIECE_BIN ?? path.join(repoRoot, 'build', 'native', 'src', 'cli', 'mouthpiece');
+  if (!existsSync(bin)) throw new Error(`native mouthpiece binary not found at ${bin}: build it first (tools/build.sh native) or set MOUTHPIECE_BIN`);
+  return bin;
+}
+
+// Runs a command, returning stdout; a failure throws with its stderr.
+export function run(cmd, args) {
+  try {
+    return execFileSync(cmd, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+  } catch (e) {
+    throw new Error(`${cmd} ${args.join(' ')} failed: ${e.stderr || e.message}`);
+  }
+}
+
+// A fresh temporary directory and a function that removes it.
+export function tempDir() {
+  const dir = mkdtempSync(path.join(tmpdir(), 'mouthpiece-js-'));
+  return { dir, remove: () => rmSync(dir, { recursive: true, force: true }) };
+}
+
+// The audio of a video as a mono 16-bit WAV at `rate` Hz.
+export function extractWav(video, rate, out) {
+  run('ffmpeg', ['-v', 'error', '-y', '-i', video, '-vn', '-ac', '1', '-ar', String(rate), '-c:a', 'pcm_s16le', out]);
+  return out;
+}
+
+// Mono WAV (16-bit integer or 32-bit float PCM) -> { sampleRate, samples }
+// with samples in [-1, 1) (int16 / 32768, as libsndfile scales them).
+export function readWav(file) {
+  const b = readFileSync(file);
+  const fail = (why) => { throw new Error(`${file}: ${why}`); };
+  if (b.toString('latin1', 0, 4) !== 'RIFF' || b.toString('latin1', 8, 12) !== 'WAVE') fail('not a RIFF/WAVE file');
+  let fmt;
+  for (let pos = 12; pos + 8 <= b.length;) {
+    const id = b.toString('latin1', pos, pos + 4);
+    const size = b.readUInt32LE(pos + 4);
+    const body = pos + 8;
+    if (id === 'fmt ') {
+      fmt = { format: b.readUInt16LE(body), channels: b.readUInt16LE(body + 2),
+               sampleRate: b.readUInt32LE(body + 4), bits: b.readUInt16LE(body + 14) };
+    } else if (id === 'data') {
+      if (!fmt) fail('data chunk before fmt chunk');
+      if (fmt.channels !== 1) fail(`${fmt.channels} channels, expected mono`);
+      const data = b.subarray(body, Math.min(body + size, b.length));
+      let samples;
+      if (fmt.format === 1 && fmt.bits === 16) {
+        samples = Float32Array.from({ length: data.length >> 1 }, (_, i) => data.readInt16LE(2 * i) / 32768);
+      } else if (fmt.format === 3 && fmt.bits === 32) {
+        samples = Float32Array.from({ length: data.length >> 2 }, (_, i) => data.readFloatLE(4 * i));
+      } else {
+        fail(`unsupported sample format ${fmt.format}/${fmt.bits}-bit`);
+      }
+      return { sampleRate: fmt.sampleRate, samples };
+    }
+    pos = body + size + (size & 1);
+  }
+  return fail('no data chunk');
+}
+
+// CSV with a header row -> { header, rows } (rows of numbers).
+export function readCsv(file) {
+  const lines = readFileSync(file, 'utf8').split('\n').filter((l) => l.trim() !== '');
+  return { header: lines[0].split(','), rows: lines.slice(1).map((l) => l.split(',').map(Number)) };
+}
+
+// Largest |a[i] - b[i]| of two equally long arrays.
+export function maxAbsDiff(a, b) {
+  if (a.length !== b.length) throw new Error(`length mismatch: ${a.length} vs ${b.length}`);
+  let m = 0;
+  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
+  return m;
+}
