@@ -1,1 +1,6 @@
-# Sources of src/audio (added to mp_core or mp_native)
+target_sources(mp_core PRIVATE
+  pcm.cpp
+  resampler.cpp
+  mfcc.cpp
+  normalize.cpp
+)

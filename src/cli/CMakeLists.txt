@@ -2,6 +2,7 @@ add_executable(mouthpiece
   main.cpp
   args.cpp
   cmd_info.cpp
+  cmd_mfcc.cpp
 )
 target_link_libraries(mouthpiece PRIVATE mp_native)
 target_compile_options(mouthpiece PRIVATE -Wall -Wextra)

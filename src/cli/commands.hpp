@@ -4,5 +4,6 @@
 namespace mp::cli {
 
 int cmdInfo(int argc, char** argv);
+int cmdMfcc(int argc, char** argv);
 
 }  // namespace mp::cli

@@ -17,6 +17,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"info", "print the metadata and arrays of a model, AAM or corpus file", mp::cli::cmdInfo},
+    {"mfcc", "compute MFCC features of an audio or video file (CSV)", mp::cli::cmdMfcc},
 };
 
 void printUsage(FILE* f) {

@@ -5,3 +5,6 @@ target_sources(mp_core PRIVATE
   corpus.cpp
   landmarks_csv.cpp
 )
+if(TARGET mp_native)
+  target_sources(mp_native PRIVATE audio_file.cpp)
+endif()

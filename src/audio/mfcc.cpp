@@ -1,0 +1,439 @@
+#include "audio/mfcc.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <stdexcept>
+
+#include <kissfft.hh>
+
+#include "audio/pcm.hpp"
+#include "audio/resampler.hpp"
+#include "audio/sliding_buffer.hpp"
+#include "io/container.hpp"
+
+namespace mp::audio {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr size_t kInputBlock = 2048;  // input samples resampled per step
+
+double melScale(double hz) { return 1127.0 * std::log(1.0 + hz / 700.0); }
+
+int samplesOf(double ms, double rate) { return static_cast<int>(std::llround(ms * 0.001 * rate)); }
+
+void require(bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("MfccConfig: " + what);
+}
+
+std::vector<float> makeWindow(Window type, int n) {
+    std::vector<float> w(n);
+    const double a = 2.0 * kPi / (n - 1);
+    for (int i = 0; i < n; ++i) {
+        const double hann = 0.5 - 0.5 * std::cos(a * i);
+        switch (type) {
+            case Window::Povey: w[i] = static_cast<float>(std::pow(hann, 0.85)); break;
+            case Window::Hamming: w[i] = static_cast<float>(0.54 - 0.46 * std::cos(a * i)); break;
+            case Window::Hann: w[i] = static_cast<float>(hann); break;
+        }
+    }
+    return w;
+}
+
+// Kaldi's delta filters: scales[0] = [1]; each order convolves the previous
+// with the regression window j / sum(j^2), j = -W..W.
+std::vector<std::vector<float>> deltaScales(int order, int window) {
+    std::vector<std::vector<float>> scales{{1.0f}};
+    double normalizer = 0.0;
+    for (int j = -window; j <= window; ++j) normalizer += j * j;
+    for (int i = 1; i <= order; ++i) {
+        const auto& prev = scales.back();
+        const int prevOffset = (static_cast<int>(prev.size()) - 1) / 2;
+        std::vector<float> cur(prev.size() + 2 * window, 0.0f);
+        for (int j = -window; j <= window; ++j)
+            for (int k = -prevOffset; k <= prevOffset; ++k)
+                cur[j + k + prevOffset + window] += static_cast<float>(j * prev[k + prevOffset] / normalizer);
+        scales.push_back(std::move(cur));
+    }
+    return scales;
+}
+
+// One analysis frame -> log-mel energies and log energy. Owns every buffer it uses.
+class FrameAnalyzer {
+public:
+    explicit FrameAnalyzer(const MfccConfig& c)
+        : cfg_(c),
+          length_(samplesOf(c.frameLengthMs, c.sampleRate)),
+          padded_(c.roundToPowerOfTwo ? paddedLength(length_) : length_ + (length_ & 1)),
+          fft_(static_cast<size_t>(padded_ / 2), false),
+          window_(makeWindow(c.window, length_)),
+          frame_(padded_, 0.0f),
+          spectrum_(padded_ / 2),
+          power_(padded_ / 2) {
+        buildMelBank();
+    }
+
+    int length() const { return length_; }
+
+    // Writes numMelBins log energies to logMel; returns the log energy.
+    float analyze(const float* samples, float* logMel) {
+        float* x = frame_.data();
+        for (int i = 0; i < length_; ++i) x[i] = samples[i] * cfg_.inputScale;
+        if (cfg_.removeDcOffset) {
+            float mean = 0.0f;
+            for (int i = 0; i < length_; ++i) mean += x[i];
+            mean /= static_cast<float>(length_);
+            for (int i = 0; i < length_; ++i) x[i] -= mean;
+        }
+        float energy = cfg_.rawEnergy ? sumSquares(x) : 0.0f;
+        if (cfg_.preemphasis != 0.0) {
+            const float p = static_cast<float>(cfg_.preemphasis);
+            for (int i = length_ - 1; i > 0; --i) x[i] -= p * x[i - 1];
+            x[0] -= p * x[0];
+        }
+        for (int i = 0; i < length_; ++i) x[i] *= window_[i];
+        std::fill(x + length_, x + padded_, 0.0f);
+        if (!cfg_.rawEnergy) energy = sumSquares(x);
+
+        fft_.transform_real(x, spectrum_.data());
+        power_[0] = spectrum_[0].real() * spectrum_[0].real();  // the Nyquist bin (imag) is unused
+        for (int k = 1; k < padded_ / 2; ++k) power_[k] = std::norm(spectrum_[k]);
+        for (int b = 0; b < cfg_.numMelBins; ++b) {
+            const Bin& bin = bins_[b];
+            float e = 0.0f;
+            for (size_t i = 0; i < bin.weights.size(); ++i) e += bin.weights[i] * power_[bin.first + i];
+            logMel[b] = std::log(std::max(e, FLT_EPSILON));
+        }
+        float logEnergy = std::log(std::max(energy, FLT_EPSILON));
+        if (cfg_.energyFloor > 0.0) logEnergy = std::max(logEnergy, static_cast<float>(std::log(cfg_.energyFloor)));
+        return logEnergy;
+    }
+
+private:
+    struct Bin {
+        int first = 0;
+        std::vector<float> weights;
+    };
+
+    static int paddedLength(int n) {
+        int p = 1;
+        while (p < n) p *= 2;
+        return p;
+    }
+
+    float sumSquares(const float* x) const {
+        float s = 0.0f;
+        for (int i = 0; i < length_; ++i) s += x[i] * x[i];
+        return s;
+    }
+
+    // Triangles equally spaced on the mel scale between lowFreq and highFreq,
+    // evaluated at the FFT bin frequencies below Nyquist (Kaldi's MelBanks).
+    void buildMelBank() {
+        const double nyquist = 0.5 * cfg_.sampleRate;
+        const double high = cfg_.highFreq > 0.0 ? cfg_.highFreq : nyquist + cfg_.highFreq;
+        require(cfg_.lowFreq >= 0.0 && high <= nyquist && cfg_.lowFreq < high,
+                "mel range lowFreq..highFreq must satisfy 0 <= low < high <= Nyquist");
+        const double melLow = melScale(cfg_.lowFreq), melHigh = melScale(high);
+        const double delta = (melHigh - melLow) / (cfg_.numMelBins + 1);
+        const double binWidth = cfg_.sampleRate / padded_;
+        bins_.resize(cfg_.numMelBins);
+        for (int b = 0; b < cfg_.numMelBins; ++b) {
+            const double left = melLow + b * delta, center = left + delta, right = center + delta;
+            Bin& bin = bins_[b];
+            bin.first = -1;
+            for (int k = 0; k < padded_ / 2; ++k) {
+                const double mel = melScale(binWidth * k);
+                if (mel <= left || mel >= right) continue;
+                const double w = mel <= center ? (mel - left) / (center - left) : (right - mel) / (right - center);
+                if (bin.first < 0) bin.first = k;
+                bin.weights.resize(k - bin.first + 1, 0.0f);
+                bin.weights.back() = static_cast<float>(w);
+            }
+            require(bin.first >= 0, "mel bin " + std::to_string(b) + " is empty (too many bins for the FFT size)");
+        }
+    }
+
+    const MfccConfig cfg_;
+    const int length_, padded_;
+    kissfft<float> fft_;
+    std::vector<float> window_, frame_;
+    std::vector<std::complex<float>> spectrum_;
+    std::vector<float> power_;
+    std::vector<Bin> bins_;
+};
+
+}  // namespace
+
+// ---- MfccConfig --------------------------------------------------------------
+
+const char* windowName(Window w) {
+    switch (w) {
+        case Window::Povey: return "povey";
+        case Window::Hamming: return "hamming";
+        case Window::Hann: return "hann";
+    }
+    return "?";
+}
+
+Window windowFromName(const std::string& name) {
+    for (Window w : {Window::Povey, Window::Hamming, Window::Hann})
+        if (name == windowName(w)) return w;
+    throw std::invalid_argument("unknown window '" + name + "' (expected povey, hamming or hann)");
+}
+
+MfccConfig MfccConfig::kaldi() { return MfccConfig{}; }
+
+MfccConfig MfccConfig::model() {
+    MfccConfig c;
+    c.blockMs = 40.0;
+    c.frameShiftMs = 7.5;  // three 25 ms frames fill a 40 ms block exactly
+    c.highFreq = 7000.0;
+    return c;
+}
+
+MfccConfig MfccConfig::preset(const std::string& name) {
+    if (name == "kaldi") return kaldi();
+    if (name == "model") return model();
+    throw std::invalid_argument("unknown MFCC preset '" + name + "' (expected kaldi or model)");
+}
+
+double MfccConfig::vectorPeriodSeconds() const { return (blockMs > 0.0 ? blockMs : frameShiftMs) * 0.001; }
+
+void MfccConfig::validate() const {
+    validateSampleRate(sampleRate, "MfccConfig sampleRate");
+    require(frameLengthMs > 0.0 && samplesOf(frameLengthMs, sampleRate) >= 2, "frameLengthMs too small");
+    require(frameShiftMs > 0.0 && samplesOf(frameShiftMs, sampleRate) >= 1, "frameShiftMs too small");
+    require(blockMs == 0.0 || samplesOf(blockMs, sampleRate) >= samplesOf(frameLengthMs, sampleRate),
+            "blockMs must be 0 or at least frameLengthMs");
+    require(std::isfinite(inputScale) && inputScale > 0.0f, "inputScale must be positive");
+    require(preemphasis >= 0.0 && preemphasis < 1.0, "preemphasis must be in [0, 1)");
+    require(numMelBins >= 3, "numMelBins must be >= 3");
+    require(numCeps >= 1 && numCeps <= numMelBins, "numCeps must be in 1..numMelBins");
+    require(cepstralLifter >= 0.0, "cepstralLifter must be >= 0");
+    require(energyFloor >= 0.0, "energyFloor must be >= 0");
+    require(deltaOrder >= 0 && deltaOrder <= 2, "deltaOrder must be 0, 1 or 2");
+    require(deltaWindow >= 1, "deltaWindow must be >= 1");
+}
+
+namespace {
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+}  // namespace
+
+void MfccConfig::save(io::Container& c, const std::string& prefix) const {
+    const auto put = [&](const char* key, double v) { c.setMeta(prefix + "/" + key, number(v)); };
+    put("sample_rate", sampleRate);
+    put("frame_length_ms", frameLengthMs);
+    put("frame_shift_ms", frameShiftMs);
+    put("block_ms", blockMs);
+    put("input_scale", inputScale);
+    put("remove_dc_offset", removeDcOffset);
+    put("preemphasis", preemphasis);
+    c.setMeta(prefix + "/window", windowName(window));
+    put("round_to_power_of_two", roundToPowerOfTwo);
+    put("num_mel_bins", numMelBins);
+    put("low_freq", lowFreq);
+    put("high_freq", highFreq);
+    put("num_ceps", numCeps);
+    put("cepstral_lifter", cepstralLifter);
+    put("use_energy", useEnergy);
+    put("raw_energy", rawEnergy);
+    put("energy_floor", energyFloor);
+    put("delta_order", deltaOrder);
+    put("delta_window", deltaWindow);
+}
+
+MfccConfig MfccConfig::load(const io::Container& c, const std::string& prefix) {
+    const auto get = [&](const char* key) { return c.metaNumber(prefix + "/" + key); };
+    MfccConfig m;
+    m.sampleRate = get("sample_rate");
+    m.frameLengthMs = get("frame_length_ms");
+    m.frameShiftMs = get("frame_shift_ms");
+    m.blockMs = get("block_ms");
+    m.inputScale = static_cast<float>(get("input_scale"));
+    m.removeDcOffset = get("remove_dc_offset") != 0.0;
+    m.preemphasis = get("preemphasis");
+    m.window = windowFromName(c.meta(prefix + "/window"));
+    m.roundToPowerOfTwo = get("round_to_power_of_two") != 0.0;
+    m.numMelBins = static_cast<int>(get("num_mel_bins"));
+    m.lowFreq = get("low_freq");
+    m.highFreq = get("high_freq");
+    m.numCeps = static_cast<int>(get("num_ceps"));
+    m.cepstralLifter = get("cepstral_lifter");
+    m.useEnergy = get("use_energy") != 0.0;
+    m.rawEnergy = get("raw_energy") != 0.0;
+    m.energyFloor = get("energy_floor");
+    m.deltaOrder = static_cast<int>(get("delta_order"));
+    m.deltaWindow = static_cast<int>(get("delta_window"));
+    try {
+        m.validate();
+    } catch (const std::invalid_argument& e) {
+        throw io::FormatError(prefix + ": " + e.what());
+    }
+    return m;
+}
+
+// ---- MfccExtractor -----------------------------------------------------------
+
+struct MfccExtractor::Impl {
+    Impl(const MfccConfig& c, double inputRate)
+        : cfg(c),
+          resampler(inputRate, c.sampleRate),
+          analyzer(c),
+          shift(samplesOf(c.frameShiftMs, c.sampleRate)),
+          framesPerGroup(c.blockMs > 0.0 ? 1 + (samplesOf(c.blockMs, c.sampleRate) - analyzer.length()) / shift : 1),
+          groupStride(c.blockMs > 0.0 ? samplesOf(c.blockMs, c.sampleRate) : shift),
+          samples(static_cast<size_t>(groupStride + analyzer.length()) + resampler.maxOutputFor(kInputBlock), 0),
+          logMel(c.numMelBins),
+          melSum(c.numMelBins),
+          scales(deltaScales(c.deltaOrder, c.deltaWindow)),
+          maxOffset((static_cast<int>(scales.back().size()) - 1) / 2),
+          ring(static_cast<size_t>(2 * maxOffset + 1) * c.numCeps),
+          vec(c.dim()) {
+        resampled.reserve(resampler.maxOutputFor(kInputBlock));
+        // Orthonormal DCT-II rows (Kaldi's ComputeDctMatrix), liftering folded in.
+        dct.resize(static_cast<size_t>(c.numCeps) * c.numMelBins);
+        const double n = c.numMelBins;
+        for (int k = 0; k < c.numCeps; ++k) {
+            const double lifter = c.cepstralLifter > 0.0 ? 1.0 + 0.5 * c.cepstralLifter * std::sin(kPi * k / c.cepstralLifter) : 1.0;
+            for (int j = 0; j < c.numMelBins; ++j) {
+                const double basis = k == 0 ? std::sqrt(1.0 / n) : std::sqrt(2.0 / n) * std::cos(kPi / n * (j + 0.5) * k);
+                dct[static_cast<size_t>(k) * c.numMelBins + j] = static_cast<float>(basis * lifter);
+            }
+        }
+    }
+
+    int64_t frameStart(int64_t f) const { return (f / framesPerGroup) * groupStride + (f % framesPerGroup) * shift; }
+
+    // Analyses every analysis frame now complete in `samples`.
+    void analyzeReady(std::vector<float>& out) {
+        while (frameStart(framesDone) + analyzer.length() <= samples.end()) {
+            const float logEnergy = analyzer.analyze(samples.at(frameStart(framesDone)), logMel.data());
+            if (framesDone % framesPerGroup == 0) {
+                std::fill(melSum.begin(), melSum.end(), 0.0f);
+                energySum = 0.0f;
+            }
+            for (int b = 0; b < cfg.numMelBins; ++b) melSum[b] += logMel[b];
+            energySum += logEnergy;
+            ++framesDone;
+            if (framesDone % framesPerGroup == 0) addStatic(out);
+        }
+        samples.discardBefore(frameStart(framesDone));
+    }
+
+    // Averaged log-mel of one group -> cepstra, stored in the delta ring.
+    void addStatic(std::vector<float>& out) {
+        const float inv = 1.0f / static_cast<float>(framesPerGroup);
+        float* c = &ring[static_cast<size_t>(staticCount % (2 * maxOffset + 1)) * cfg.numCeps];
+        for (int k = 0; k < cfg.numCeps; ++k) {
+            const float* row = &dct[static_cast<size_t>(k) * cfg.numMelBins];
+            float s = 0.0f;
+            for (int b = 0; b < cfg.numMelBins; ++b) s += row[b] * (melSum[b] * inv);
+            c[k] = s;
+        }
+        if (cfg.useEnergy) c[0] = energySum * inv;
+        ++staticCount;
+        if (staticCount > maxOffset) emit(staticCount - 1 - maxOffset, INT64_MAX, out);
+    }
+
+    // Output vector t: static cepstra and their delta filters over the ring,
+    // frame indices clamped to [0, last].
+    void emit(int64_t t, int64_t last, std::vector<float>& out) {
+        const int64_t ringSize = 2 * maxOffset + 1;
+        for (size_t order = 0; order < scales.size(); ++order) {
+            const auto& s = scales[order];
+            const int off = (static_cast<int>(s.size()) - 1) / 2;
+            float* dst = &vec[order * cfg.numCeps];
+            std::fill(dst, dst + cfg.numCeps, 0.0f);
+            for (int j = -off; j <= off; ++j) {
+                const int64_t f = std::clamp<int64_t>(t + j, 0, last);
+                const float* src = &ring[static_cast<size_t>(f % ringSize) * cfg.numCeps];
+                for (int k = 0; k < cfg.numCeps; ++k) dst[k] += s[j + off] * src[k];
+            }
+        }
+        out.insert(out.end(), vec.begin(), vec.end());
+        ++emitted;
+    }
+
+    void feedResampled(std::vector<float>& out) {
+        const float* p = resampled.data();
+        size_t n = resampled.size();
+        while (n > 0) {
+            const size_t took = samples.append(p, n);
+            p += took;
+            n -= took;
+            analyzeReady(out);
+        }
+        resampled.clear();
+    }
+
+    MfccConfig cfg;
+    Resampler resampler;
+    FrameAnalyzer analyzer;
+    int shift, framesPerGroup, groupStride;
+    SlidingBuffer samples;
+    std::vector<float> resampled, logMel, melSum;
+    float energySum = 0.0f;
+    std::vector<float> dct;
+    std::vector<std::vector<float>> scales;
+    int maxOffset;
+    std::vector<float> ring, vec;
+    int64_t framesDone = 0, staticCount = 0;
+    size_t emitted = 0, pushed = 0;
+    bool finished = false;
+};
+
+namespace {
+const MfccConfig& validated(const MfccConfig& c) {
+    c.validate();
+    return c;
+}
+}  // namespace
+
+MfccExtractor::MfccExtractor(const MfccConfig& config, double inputRate)
+    : impl_(std::make_unique<Impl>(validated(config), inputRate)) {}
+MfccExtractor::~MfccExtractor() = default;
+MfccExtractor::MfccExtractor(MfccExtractor&&) noexcept = default;
+MfccExtractor& MfccExtractor::operator=(MfccExtractor&&) noexcept = default;
+
+void MfccExtractor::push(const float* pcm, size_t n, std::vector<float>& out) {
+    Impl& m = *impl_;
+    if (m.finished) throw std::logic_error("MfccExtractor::push after finish()");
+    validateFinite(pcm, n, m.pushed);
+    m.pushed += n;
+    for (size_t done = 0; done < n; done += kInputBlock) {
+        m.resampler.push(pcm + done, std::min(kInputBlock, n - done), m.resampled);
+        m.feedResampled(out);
+    }
+}
+
+void MfccExtractor::finish(std::vector<float>& out) {
+    Impl& m = *impl_;
+    if (m.finished) return;
+    m.finished = true;
+    m.resampler.finish(m.resampled);
+    m.feedResampled(out);
+    for (int64_t t = static_cast<int64_t>(m.emitted); t < m.staticCount; ++t) m.emit(t, m.staticCount - 1, out);
+}
+
+int MfccExtractor::dim() const { return impl_->cfg.dim(); }
+size_t MfccExtractor::framesEmitted() const { return impl_->emitted; }
+const MfccConfig& MfccExtractor::config() const { return impl_->cfg; }
+
+Eigen::MatrixXf computeMfcc(const float* pcm, size_t n, double inputRate, const MfccConfig& config) {
+    MfccExtractor ex(config, inputRate);
+    std::vector<float> out;
+    ex.push(pcm, n, out);
+    ex.finish(out);
+    const int d = ex.dim();
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        out.data(), static_cast<Eigen::Index>(out.size() / d), d);
+}
+
+}  // namespace mp::audio

@@ -1,0 +1,161 @@
+#include "io/audio_file.hpp"
+
+#include <sndfile.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "audio/pcm.hpp"
+
+namespace mp::io {
+namespace {
+
+std::runtime_error fail(const std::string& path, const std::string& what) {
+    return std::runtime_error("cannot read audio from '" + path + "': " + what);
+}
+
+std::string lowerExtension(const std::string& path) {
+    const auto dot = path.find_last_of('.');
+    const auto slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+bool isSndfileFormat(const std::string& ext) {
+    for (const char* e : {"wav", "wave", "flac", "ogg", "oga", "aif", "aiff", "au"})
+        if (ext == e) return true;
+    return false;
+}
+
+// Down-mixes and validates; the rate check comes first so its message wins.
+AudioData finish(const std::string& path, const std::vector<float>& interleaved, double rate, int channels) {
+    try {
+        audio::validateSampleRate(rate, path.c_str());
+        AudioData a;
+        a.samples = audio::downmixToMono(interleaved.data(), interleaved.size() / channels, channels);
+        a.sampleRate = rate;
+        a.channels = channels;
+        return a;
+    } catch (const std::invalid_argument& e) {
+        throw fail(path, e.what());
+    }
+}
+
+AudioData readWithSndfile(const std::string& path) {
+    SF_INFO info{};
+    SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+    if (!f) throw fail(path, std::string("not a valid audio file (libsndfile: ") + sf_strerror(nullptr) + ")");
+    std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> closer(f, sf_close);
+    if (info.channels < 1) throw fail(path, "the file declares no channels");
+    std::vector<float> interleaved(static_cast<size_t>(info.frames) * info.channels);
+    const sf_count_t got = sf_readf_float(f, interleaved.data(), info.frames);
+    if (got < 0) throw fail(path, sf_strerror(f));
+    interleaved.resize(static_cast<size_t>(got) * info.channels);
+    return finish(path, interleaved, info.samplerate, info.channels);
+}
+
+// '...' quoting for /bin/sh: every ' becomes '\''.
+std::string shellQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+struct TempFile {
+    std::string path;
+    TempFile() {
+        const char* dir = std::getenv("TMPDIR");
+        std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/mp-ffmpeg-XXXXXX";
+        const int fd = mkstemp(tmpl.data());
+        if (fd < 0) throw std::runtime_error(std::string("cannot create a temporary file: ") + std::strerror(errno));
+        close(fd);
+        path = tmpl;
+    }
+    ~TempFile() { std::remove(path.c_str()); }
+    std::string text() const {
+        std::ifstream in(path);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }
+};
+
+// The last few non-empty lines of a tool's error output, on one line.
+std::string summarize(const std::string& log) {
+    std::vector<std::string> lines;
+    std::istringstream in(log);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) lines.push_back(line);
+    std::string s;
+    for (size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) s += (s.empty() ? "" : " | ") + lines[i];
+    return s.empty() ? "no error output" : s;
+}
+
+// Runs a shell command; returns its stdout bytes, stderr goes to `errors`.
+std::string run(const std::string& command, const TempFile& errors, int& status) {
+    FILE* p = popen((command + " 2>" + shellQuote(errors.path)).c_str(), "r");
+    if (!p) throw std::runtime_error(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+    std::string out;
+    char buf[1 << 16];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    status = pclose(p);
+    return out;
+}
+
+bool exitedWith(int status, int code) { return WIFEXITED(status) && WEXITSTATUS(status) == code; }
+
+AudioData readWithFfmpeg(const std::string& path) {
+    const std::string quoted = shellQuote(path);
+    TempFile errors;
+    int status = 0;
+    const std::string probe = run("ffprobe -v error -select_streams a:0 -show_entries stream=sample_rate,channels "
+                                  "-of default=noprint_wrappers=1 " + quoted,
+                                  errors, status);
+    if (exitedWith(status, 127)) throw fail(path, "ffprobe/ffmpeg is not installed (needed for this format)");
+    if (!exitedWith(status, 0)) throw fail(path, "ffprobe cannot open it: " + summarize(errors.text()));
+    double rate = 0.0;
+    int channels = 0;
+    std::istringstream lines(probe);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("sample_rate=", 0) == 0) rate = std::atof(line.c_str() + 12);
+        if (line.rfind("channels=", 0) == 0) channels = std::atoi(line.c_str() + 9);
+    }
+    if (channels < 1) throw fail(path, "it has no audio track");
+    try {
+        audio::validateSampleRate(rate, path.c_str());
+    } catch (const std::invalid_argument& e) {
+        throw fail(path, e.what());
+    }
+    const std::string pcm = run("ffmpeg -nostdin -v error -i " + quoted + " -map 0:a:0 -vn -f f32le -acodec pcm_f32le -", errors, status);
+    if (!exitedWith(status, 0)) throw fail(path, "ffmpeg failed to decode the audio: " + summarize(errors.text()));
+    const size_t frameBytes = sizeof(float) * static_cast<size_t>(channels);
+    if (pcm.size() < frameBytes) throw fail(path, "its audio track is empty");
+    std::vector<float> interleaved(pcm.size() / frameBytes * channels);
+    std::memcpy(interleaved.data(), pcm.data(), interleaved.size() * sizeof(float));
+    return finish(path, interleaved, rate, channels);
+}
+
+}  // namespace
+
+AudioData readAudio(const std::string& path) {
+    struct stat st{};
+    if (stat(path.c_str(), &st) != 0) throw fail(path, std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw fail(path, "it is a directory");
+    if (access(path.c_str(), R_OK) != 0) throw fail(path, std::strerror(errno));
+    return isSndfileFormat(lowerExtension(path)) ? readWithSndfile(path) : readWithFfmpeg(path);
+}
+
+}  // namespace mp::io
