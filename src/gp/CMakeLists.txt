@@ -2,4 +2,5 @@
 target_sources(mp_core PRIVATE
   kernel.cpp
   gp_likelihood.cpp
+  optimize.cpp
 )

@@ -1,0 +1,73 @@
+// SCG and L-BFGS on the Rosenbrock function (minimum 0 at (1, ..., 1)).
+#include <gtest/gtest.h>
+
+#include "gp/optimize.hpp"
+
+using namespace mp::gp;
+
+namespace {
+double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    double f = 0.0;
+    g.setZero();
+    for (int i = 0; i + 1 < x.size(); ++i) {
+        const double a = x[i + 1] - x[i] * x[i], b = 1.0 - x[i];
+        f += 100.0 * a * a + b * b;
+        g[i] += -400.0 * a * x[i] - 2.0 * b;
+        g[i + 1] += 200.0 * a;
+    }
+    return f;
+}
+}  // namespace
+
+class Rosenbrock : public ::testing::TestWithParam<Optimizer> {};
+
+TEST_P(Rosenbrock, ReachesTheMinimumFromTheClassicStart) {
+    for (int n : {2, 10}) {
+        Eigen::VectorXd x0(n);
+        for (int i = 0; i < n; ++i) x0[i] = (i % 2 == 0) ? -1.2 : 1.0;
+        OptimizeOptions opt;
+        opt.maxIterations = 2000;
+        opt.gradTol = 1e-8;
+        int calls = 0;
+        double lastObjective = 1e300;
+        bool monotone = true;
+        opt.callback = [&](const IterationInfo& it) {
+            ++calls;
+            monotone = monotone && it.objective <= lastObjective;
+            lastObjective = it.objective;
+            EXPECT_EQ(it.iteration, calls);
+            EXPECT_LT(it.elapsedSeconds, 0.0);  // no clock given
+        };
+        const OptimizeResult r = minimize(GetParam(), rosenbrock, x0, opt);
+        EXPECT_LT((r.x - Eigen::VectorXd::Ones(n)).cwiseAbs().maxCoeff(), 1e-4) << "n=" << n << " " << r.stopReason;
+        EXPECT_LT(r.objective, 1e-8);
+        EXPECT_EQ(calls, r.iterations);
+        EXPECT_TRUE(monotone);  // both accept only decreasing steps
+    }
+}
+
+TEST_P(Rosenbrock, StopsAtMaxIterationsAndReportsEta) {
+    Eigen::VectorXd x0(2);
+    x0 << -1.2, 1.0;
+    OptimizeOptions opt;
+    opt.maxIterations = 5;
+    double t = 0.0;
+    opt.clock = [&] { return t += 1.0; };  // each reading advances one second
+    std::vector<double> etas;
+    opt.callback = [&](const IterationInfo& it) { etas.push_back(it.etaSeconds); };
+    const OptimizeResult r = minimize(GetParam(), rosenbrock, x0, opt);
+    EXPECT_EQ(r.iterations, 5);
+    EXPECT_EQ(r.stopReason, "maximum iterations");
+    ASSERT_EQ(etas.size(), 5u);
+    EXPECT_GT(etas.front(), 0.0);
+    EXPECT_EQ(etas.back(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothOptimizers, Rosenbrock, ::testing::Values(Optimizer::Scg, Optimizer::Lbfgs),
+                         [](const auto& info) { return std::string(optimizerName(info.param)); });
+
+TEST(Optimize, NamesParseAndBadNamesThrow) {
+    EXPECT_EQ(parseOptimizer("scg"), Optimizer::Scg);
+    EXPECT_EQ(parseOptimizer("lbfgs"), Optimizer::Lbfgs);
+    EXPECT_THROW(parseOptimizer("adam"), std::invalid_argument);
+}
