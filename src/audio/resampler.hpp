@@ -11,9 +11,10 @@
 //   window       Kaiser, beta 7.857 (designed for 80 dB stop band)
 //   taps         K = even ceil((80 - 8) / (2.285 * 2 pi * 0.125 fN / in)) per
 //                output sample: 222 at 44.1 kHz, 242 at 48 kHz, 482 at 96 kHz
-// Measured stop-band attenuation (tests/native/test_audio.cpp, 44.1 kHz and
-// 48 kHz in, tones from 8.0 to 20 kHz): at least 75 dB; an in-band tone at
-// 1 kHz passes within 0.01 dB.
+// Measured (tests/native/test_audio_resampler.cpp; tones every 125 Hz from
+// 8 kHz to the input Nyquist, inputs 22.05, 44.1, 48 and 96 kHz): stop-band
+// attenuation at least 81.4 dB (the test asserts 80 dB); tones at 1 kHz and
+// at 95% of the pass-band edge pass within 0.01 dB.
 // Each tap row is normalised to unit DC gain. The filter is linear-phase and
 // centred, so output sample n is aligned with input time n/out exactly; the
 // price is a look-ahead of K/2 input samples (2.5 ms at 44.1 kHz).

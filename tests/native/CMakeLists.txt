@@ -7,6 +7,10 @@ add_executable(mp_tests
   test_gp_optimize.cpp
   test_gp_kernel.cpp
   test_audio_kaldi.cpp
+  test_audio_mfcc.cpp
+  test_audio_resampler.cpp
+  test_audio_normalize.cpp
+  test_audio_file.cpp
 )
 target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
