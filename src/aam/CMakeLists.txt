@@ -1,1 +1,11 @@
-# Sources of src/aam (added to mp_core or mp_native)
+# Active Appearance Model: portable model, warp and training maths (mp_core).
+target_sources(mp_core PRIVATE
+  shape.cpp
+  delaunay.cpp
+  image.cpp
+  warp.cpp
+  pca.cpp
+  quantise.cpp
+  model.cpp
+  trainer.cpp
+)

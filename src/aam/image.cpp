@@ -1,0 +1,77 @@
+#include "aam/image.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+// Static so no other translation unit's copy of stb can clash with these.
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_NO_STDIO
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#endif
+#include <stb_image.h>
+#include <stb_image_write.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace mp::aam {
+
+void requireSize(const Image& img, int w, int h, const std::string& what) {
+    if (img.width != w || img.height != h || img.rgb.size() != size_t(w) * h * 3)
+        throw std::invalid_argument(what + " is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                    " but " + std::to_string(w) + "x" + std::to_string(h) + " RGB was expected");
+}
+
+std::vector<uint8_t> encodePng(const Image& img) {
+    std::vector<uint8_t> out;
+    const auto append = [](void* ctx, void* data, int size) {
+        auto* v = static_cast<std::vector<uint8_t>*>(ctx);
+        v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
+        throw std::runtime_error("PNG encoding failed");
+    return out;
+}
+
+Image decodeImage(const uint8_t* data, size_t size) {
+    int w = 0, h = 0, channels = 0;
+    if (size > size_t(std::numeric_limits<int>::max())) throw std::runtime_error("image data too large");
+    uint8_t* px = stbi_load_from_memory(data, int(size), &w, &h, &channels, 3);
+    if (!px) throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
+    Image img(w, h);
+    std::copy(px, px + img.rgb.size(), img.rgb.begin());
+    stbi_image_free(px);
+    return img;
+}
+
+double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
+    requireSize(b, a.width, a.height, "psnr: second image");
+    const size_t n = size_t(a.width) * a.height;
+    if (!mask.empty() && mask.size() != n) throw std::invalid_argument("psnr: mask size differs from the image");
+    double se = 0;
+    size_t count = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (!mask.empty() && !mask[i]) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(a.rgb[3 * i + c]) - b.rgb[3 * i + c];
+            se += d * d;
+        }
+        count += 3;
+    }
+    if (count == 0) throw std::invalid_argument("psnr: the mask selects no pixels");
+    const double mse = se / count;
+    return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse);
+}
+
+}  // namespace mp::aam

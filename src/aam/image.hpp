@@ -1,0 +1,31 @@
+#pragma once
+// An 8-bit RGB image, rows top to bottom, pixels interleaved R, G, B.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mp::aam {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgb;
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), rgb(size_t(w) * h * 3, 0) {}
+    uint8_t* pixel(int x, int y) { return &rgb[(size_t(y) * width + x) * 3]; }
+    const uint8_t* pixel(int x, int y) const { return &rgb[(size_t(y) * width + x) * 3]; }
+    bool empty() const { return width == 0 || height == 0; }
+};
+
+// Throws std::invalid_argument naming `what` when the image is not w x h RGB.
+void requireSize(const Image& img, int w, int h, const std::string& what);
+
+// PNG bytes of an image and back (stb); decode throws std::runtime_error on bad data.
+std::vector<uint8_t> encodePng(const Image& img);
+Image decodeImage(const uint8_t* data, size_t size);
+
+// Peak signal-to-noise ratio (dB, peak 255) of b against a over the pixels where
+// mask != 0 (all pixels when mask is empty). Throws for mismatched sizes or an empty mask.
+double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});
+
+}  // namespace mp::aam

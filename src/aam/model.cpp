@@ -1,0 +1,212 @@
+#include "aam/model.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "aam/quantise.hpp"
+
+namespace mp::aam {
+
+Photometric normalisePhotometric(float* texture, const float* reference, int pixels) {
+    Photometric p;
+    for (int c = 0; c < 3; ++c) {
+        double sr = 0, st = 0, srr = 0, srt = 0;
+        for (int i = 0; i < pixels; ++i) {
+            const double r = reference[3 * i + c], t = texture[3 * i + c];
+            sr += r, st += t, srr += r * r, srt += r * t;
+        }
+        const double n = pixels, varR = srr - sr * sr / n, cov = srt - sr * st / n;
+        // A flat reference has no contrast to match: then only the offset is estimated.
+        const double gain = varR > 1e-9 ? cov / varR : 1.0;
+        p.gain[c] = float(std::abs(gain) > 1e-3 ? gain : 1.0);
+        p.offset[c] = float((st - p.gain[c] * sr) / n);
+        for (int i = 0; i < pixels; ++i) texture[3 * i + c] = (texture[3 * i + c] - p.offset[c]) / p.gain[c];
+    }
+    return p;
+}
+
+void applyPhotometric(const Photometric& p, float* texture, int pixels) {
+    for (int i = 0; i < pixels; ++i)
+        for (int c = 0; c < 3; ++c) texture[3 * i + c] = p.gain[c] * texture[3 * i + c] + p.offset[c];
+}
+
+AamModel::AamModel(Parts parts) : p_(std::move(parts)) {
+    const Eigen::Index n = p_.meanShape.size(), d = p_.meanTexture.size(), k = p_.shapeBasis.cols();
+    if (n == 0 || p_.shapeBasis.rows() != n || p_.textureBasis.rows() != d || p_.textureBasis.cols() != k ||
+        d != p_.warp.textureSize() || p_.paramVariance.size() != k || p_.frameWidth <= 0 || p_.frameHeight <= 0)
+        throw std::invalid_argument("AamModel: inconsistent parts (shape " + std::to_string(n) + "x" +
+                                    std::to_string(p_.shapeBasis.cols()) + ", texture " + std::to_string(d) + "x" +
+                                    std::to_string(p_.textureBasis.cols()) + ", warp texture " +
+                                    std::to_string(p_.warp.textureSize()) + ")");
+}
+
+void AamModel::requireParams(Eigen::Index n, const char* what) const {
+    if (n != paramCount())
+        throw std::invalid_argument(std::string(what) + ": got " + std::to_string(n) + " parameters, the model has " +
+                                    std::to_string(paramCount()));
+}
+
+Eigen::VectorXf AamModel::shapeFromParams(const Eigen::VectorXf& c) const {
+    requireParams(c.size(), "shapeFromParams");
+    Eigen::VectorXf s(p_.meanShape.size());
+    shapeFromParams(c.data(), s.data());
+    return s;
+}
+
+void AamModel::shapeFromParams(const float* c, float* out) const {
+    Eigen::Map<Eigen::VectorXf> s(out, p_.meanShape.size());
+    s.noalias() = p_.meanShape + p_.shapeBasis * Eigen::Map<const Eigen::VectorXf>(c, paramCount());
+}
+
+Eigen::VectorXf AamModel::textureFromParams(const Eigen::VectorXf& c) const {
+    requireParams(c.size(), "textureFromParams");
+    Eigen::VectorXf t(p_.meanTexture.size());
+    textureFromParams(c.data(), t.data());
+    return t;
+}
+
+void AamModel::textureFromParams(const float* c, float* out) const {
+    Eigen::Map<Eigen::VectorXf> t(out, p_.meanTexture.size());
+    t.noalias() = p_.meanTexture + p_.textureBasis * Eigen::Map<const Eigen::VectorXf>(c, paramCount());
+}
+
+Shape AamModel::framedShape(const FrameParams& f) const { return f.pose.apply(shapeFromParams(f.params)); }
+
+Eigen::VectorXf AamModel::paramsFrom(const Shape& referenceShape, const Eigen::VectorXf& normalisedTexture) const {
+    // c = Pc^T [Ws bs; bt] with bs = Ps^T dx, bt = Pt^T dg; in terms of the stored
+    // bases (shapeBasis = Ps Pcs / Ws, textureBasis = Pt Pct) that is:
+    return p_.shapeWeight * p_.shapeWeight * (p_.shapeBasis.transpose() * (referenceShape - p_.meanShape)) +
+           p_.textureBasis.transpose() * (normalisedTexture - p_.meanTexture);
+}
+
+FrameParams AamModel::project(const Shape& landmarks, const Image& frame) const {
+    requireSize(frame, p_.frameWidth, p_.frameHeight, "AamModel::project: the frame");
+    if (landmarks.size() != p_.meanShape.size())
+        throw std::invalid_argument("AamModel::project: " + std::to_string(landmarks.size() / 2) +
+                                    " landmarks given, the model has " + std::to_string(pointCount()));
+    if (!landmarks.allFinite()) throw std::invalid_argument("AamModel::project: landmarks are not finite");
+    FrameParams f;
+    f.pose = alignSimilarity(p_.meanShape, landmarks);
+    Eigen::VectorXf texture(p_.meanTexture.size());
+    p_.warp.sample(frame, landmarks, texture.data());
+    f.light = normalisePhotometric(texture.data(), p_.meanTexture.data(), p_.warp.pixelCount());
+    f.params = paramsFrom(f.pose.inverse().apply(landmarks), texture);
+    return f;
+}
+
+void AamModel::renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage) const {
+    requireSize(target, p_.frameWidth, p_.frameHeight, "AamModel::renderOver: the target image");
+    Eigen::VectorXf texture = textureFromParams(f.params);
+    applyPhotometric(f.light, texture.data(), p_.warp.pixelCount());
+    p_.warp.render(texture.data(), framedShape(f), target, coverage);
+}
+
+Image AamModel::render(const Eigen::VectorXf& c) const {
+    Image out = p_.background;
+    renderOver(FrameParams{c, Similarity{}, Photometric{}}, out);
+    return out;
+}
+
+// ---- persistence ----
+
+namespace {
+
+std::vector<int32_t> flatten(const std::vector<Triangle>& tris) {
+    std::vector<int32_t> v;
+    for (const auto& t : tris) v.insert(v.end(), t.begin(), t.end());
+    return v;
+}
+
+Eigen::VectorXf toVector(const Similarity& s) { return Eigen::Vector4f(s.a, s.b, s.tx, s.ty); }
+
+}  // namespace
+
+void AamModel::save(io::Container& c, const std::string& prefix) const {
+    const auto meta = [&](const std::string& k, double v) { c.setMeta(prefix + k, std::to_string(v)); };
+    meta("version", kVersion);
+    meta("frame_width", p_.frameWidth);
+    meta("frame_height", p_.frameHeight);
+    meta("texture_width", p_.warp.width());
+    meta("texture_height", p_.warp.height());
+    meta("shape_weight", p_.shapeWeight);
+    meta("shape_modes", p_.stats.shapeModes);
+    meta("texture_modes", p_.stats.textureModes);
+    meta("shape_variance_kept", p_.stats.shapeVariance);
+    meta("texture_variance_kept", p_.stats.textureVariance);
+    meta("combined_variance_kept", p_.stats.combinedVariance);
+    meta("training_shapes", p_.stats.trainingShapes);
+    meta("training_textures", p_.stats.trainingTextures);
+    c.setMeta(prefix + "texture_layout", "RGB interleaved over texture_pixels (y*texture_width+x), 0..255");
+    c.putVector(prefix + "reference_pose", toVector(p_.referencePose));
+    c.putVector(prefix + "mean_shape", p_.meanShape);
+    c.putMatrix(prefix + "shape_basis", p_.shapeBasis);
+    c.putInts(prefix + "triangles", flatten(p_.triangles), {uint64_t(p_.triangles.size()), 3});
+    c.putVector(prefix + "texture_frame_shape", p_.warp.frameShape());
+    c.putInts(prefix + "texture_pixels", p_.warp.pixels());
+    c.putVector(prefix + "mean_texture", p_.meanTexture);
+    // Mode-major so each basis texture is contiguous (one GPU texture per mode).
+    const Quantised q = quantiseColumns(p_.textureBasis, p_.basisBits);
+    c.put(prefix + "texture_basis", q.array);
+    c.putVector(prefix + "texture_basis_scale", q.scales);
+    c.putVector(prefix + "param_variance", p_.paramVariance);
+    c.putBytes(prefix + "background_png", encodePng(p_.background));
+}
+
+AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
+    const std::string versionKey = prefix + "version";
+    if (!c.hasMeta(versionKey)) throw io::FormatError("no AAM under '" + prefix + "' in this file");
+    if (c.metaNumber(versionKey) > kVersion)
+        throw io::FormatError("the AAM under '" + prefix + "' is version " + c.meta(versionKey) +
+                              ", newer than this build reads (" + std::to_string(kVersion) + ")");
+    const auto num = [&](const std::string& k) { return c.metaNumber(prefix + k); };
+    Parts p;
+    p.frameWidth = int(num("frame_width"));
+    p.frameHeight = int(num("frame_height"));
+    p.shapeWeight = float(num("shape_weight"));
+    p.stats.shapeModes = int(num("shape_modes"));
+    p.stats.textureModes = int(num("texture_modes"));
+    p.stats.shapeVariance = num("shape_variance_kept");
+    p.stats.textureVariance = num("texture_variance_kept");
+    p.stats.combinedVariance = num("combined_variance_kept");
+    p.stats.trainingShapes = int(num("training_shapes"));
+    p.stats.trainingTextures = int(num("training_textures"));
+    const Eigen::VectorXf pose = c.vector(prefix + "reference_pose");
+    if (pose.size() != 4) throw io::FormatError(prefix + "reference_pose must hold 4 numbers");
+    p.referencePose = {pose[0], pose[1], pose[2], pose[3]};
+    p.meanShape = c.vector(prefix + "mean_shape");
+    p.shapeBasis = c.matrix(prefix + "shape_basis");
+    const std::vector<int32_t> tri = c.ints(prefix + "triangles");
+    if (tri.size() % 3) throw io::FormatError(prefix + "triangles is not a list of triples");
+    for (size_t i = 0; i < tri.size(); i += 3) p.triangles.push_back({tri[i], tri[i + 1], tri[i + 2]});
+    try {
+        p.warp = PiecewiseAffineWarp(c.vector(prefix + "texture_frame_shape"), p.triangles,
+                                     int(num("texture_width")), int(num("texture_height")));
+    } catch (const std::invalid_argument& e) {
+        throw io::FormatError(std::string("bad AAM texture frame: ") + e.what());
+    }
+    if (c.ints(prefix + "texture_pixels") != p.warp.pixels())
+        throw io::FormatError(prefix + "texture_pixels does not match the texture frame it was saved with");
+    p.meanTexture = c.vector(prefix + "mean_texture");
+    p.textureBasis = dequantiseColumns(c.array(prefix + "texture_basis"), c.vector(prefix + "texture_basis_scale"),
+                                       prefix + "texture_basis");
+    p.basisBits = c.array(prefix + "texture_basis").dtype == io::DType::I8 ? 8 : 16;
+    p.paramVariance = c.vector(prefix + "param_variance");
+    const auto& png = c.bytes(prefix + "background_png");
+    p.background = decodeImage(png.data(), png.size());
+    try {
+        return AamModel(std::move(p));
+    } catch (const std::invalid_argument& e) {
+        throw io::FormatError(std::string("bad AAM: ") + e.what());
+    }
+}
+
+void AamModel::save(const std::string& path) const {
+    io::Container c(kKind, kVersion);
+    save(c);
+    c.save(path);
+}
+
+AamModel AamModel::load(const std::string& path) { return load(io::Container::load(path)); }
+
+}  // namespace mp::aam

@@ -1,0 +1,147 @@
+#include "aam/warp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mp::aam {
+
+namespace {
+
+constexpr float kInsideSlack = 1e-4f;
+
+// Barycentric coordinates of (x, y) in triangle t of `s`; false for a degenerate triangle.
+bool barycentric(const Shape& s, const Triangle& t, float x, float y, float l[3]) {
+    const float x0 = s[2 * t[0]], y0 = s[2 * t[0] + 1];
+    const float x1 = s[2 * t[1]], y1 = s[2 * t[1] + 1];
+    const float x2 = s[2 * t[2]], y2 = s[2 * t[2] + 1];
+    const float d = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    if (std::abs(d) < 1e-9f) return false;
+    l[1] = ((x - x0) * (y2 - y0) - (x2 - x0) * (y - y0)) / d;
+    l[2] = ((x1 - x0) * (y - y0) - (x - x0) * (y1 - y0)) / d;
+    l[0] = 1 - l[1] - l[2];
+    return true;
+}
+
+bool inside(const float l[3]) { return l[0] >= -kInsideSlack && l[1] >= -kInsideSlack && l[2] >= -kInsideSlack; }
+
+// Bilinear sample of an RGB image at (x, y), clamped to the border.
+void bilinear(const Image& img, float x, float y, float out[3]) {
+    x = std::clamp(x, 0.f, float(img.width - 1));
+    y = std::clamp(y, 0.f, float(img.height - 1));
+    const int x0 = std::min(int(x), img.width - 2 < 0 ? 0 : img.width - 2);
+    const int y0 = std::min(int(y), img.height - 2 < 0 ? 0 : img.height - 2);
+    const int x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
+    const float fx = x - x0, fy = y - y0;
+    const uint8_t *a = img.pixel(x0, y0), *b = img.pixel(x1, y0), *c = img.pixel(x0, y1), *d = img.pixel(x1, y1);
+    for (int k = 0; k < 3; ++k)
+        out[k] = (1 - fy) * ((1 - fx) * a[k] + fx * b[k]) + fy * ((1 - fx) * c[k] + fx * d[k]);
+}
+
+}  // namespace
+
+PiecewiseAffineWarp::PiecewiseAffineWarp(Shape frameShape, std::vector<Triangle> triangles, int width, int height)
+    : frameShape_(std::move(frameShape)), triangles_(std::move(triangles)), width_(width), height_(height) {
+    if (width <= 0 || height <= 0) throw std::invalid_argument("PiecewiseAffineWarp: empty texture raster");
+    for (const auto& t : triangles_)
+        for (int v : t)
+            if (v < 0 || 2 * v + 1 >= frameShape_.size())
+                throw std::invalid_argument("PiecewiseAffineWarp: triangle refers to point " + std::to_string(v) +
+                                            " outside the shape");
+    rasterIndex_.assign(size_t(width) * height, -1);
+    for (size_t ti = 0; ti < triangles_.size(); ++ti) {
+        const Triangle& t = triangles_[ti];
+        float minX = 1e30f, maxX = -1e30f, minY = 1e30f, maxY = -1e30f;
+        for (int v : t) {
+            minX = std::min(minX, frameShape_[2 * v]), maxX = std::max(maxX, frameShape_[2 * v]);
+            minY = std::min(minY, frameShape_[2 * v + 1]), maxY = std::max(maxY, frameShape_[2 * v + 1]);
+        }
+        for (int y = std::max(0, int(std::floor(minY))); y <= std::min(height - 1, int(std::ceil(maxY))); ++y)
+            for (int x = std::max(0, int(std::floor(minX))); x <= std::min(width - 1, int(std::ceil(maxX))); ++x) {
+                float l[3];
+                if (rasterIndex_[size_t(y) * width + x] >= 0 || !barycentric(frameShape_, t, float(x), float(y), l) ||
+                    !inside(l))
+                    continue;
+                rasterIndex_[size_t(y) * width + x] = 0;  // claimed; numbered below in raster order
+                pixelTriangle_.push_back(int(ti));
+                pixels_.push_back(y * width + x);
+                bary_.insert(bary_.end(), l, l + 3);
+            }
+    }
+    if (pixels_.empty()) throw std::invalid_argument("PiecewiseAffineWarp: the mesh covers no texture pixel");
+    // Raster order makes the texture vector an image scan, friendlier to compression and GPUs.
+    std::vector<size_t> order(pixels_.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pixels_[a] < pixels_[b]; });
+    std::vector<int> px(order.size()), tri(order.size());
+    std::vector<float> bc(3 * order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+        px[i] = pixels_[order[i]];
+        tri[i] = pixelTriangle_[order[i]];
+        std::copy_n(&bary_[3 * order[i]], 3, &bc[3 * i]);
+        rasterIndex_[px[i]] = int(i);
+    }
+    pixels_.swap(px);
+    pixelTriangle_.swap(tri);
+    bary_.swap(bc);
+}
+
+void PiecewiseAffineWarp::sample(const Image& image, const Shape& shape, float* texture) const {
+    if (shape.size() != frameShape_.size())
+        throw std::invalid_argument("PiecewiseAffineWarp::sample: shape has " + std::to_string(shape.size() / 2) +
+                                    " points, the mesh " + std::to_string(frameShape_.size() / 2));
+    if (image.empty()) throw std::invalid_argument("PiecewiseAffineWarp::sample: empty image");
+    for (size_t i = 0; i < pixels_.size(); ++i) {
+        const Triangle& t = triangles_[pixelTriangle_[i]];
+        const float* l = &bary_[3 * i];
+        const float x = l[0] * shape[2 * t[0]] + l[1] * shape[2 * t[1]] + l[2] * shape[2 * t[2]];
+        const float y = l[0] * shape[2 * t[0] + 1] + l[1] * shape[2 * t[1] + 1] + l[2] * shape[2 * t[2] + 1];
+        bilinear(image, x, y, texture + 3 * i);
+    }
+}
+
+void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image& image,
+                                 std::vector<uint8_t>* coverage) const {
+    if (shape.size() != frameShape_.size())
+        throw std::invalid_argument("PiecewiseAffineWarp::render: shape has " + std::to_string(shape.size() / 2) +
+                                    " points, the mesh " + std::to_string(frameShape_.size() / 2));
+    if (coverage) coverage->assign(size_t(image.width) * image.height, 0);
+    for (const Triangle& t : triangles_) {
+        float minX = 1e30f, maxX = -1e30f, minY = 1e30f, maxY = -1e30f;
+        for (int v : t) {
+            minX = std::min(minX, shape[2 * v]), maxX = std::max(maxX, shape[2 * v]);
+            minY = std::min(minY, shape[2 * v + 1]), maxY = std::max(maxY, shape[2 * v + 1]);
+        }
+        const int y0 = std::max(0, int(std::floor(minY))), y1 = std::min(image.height - 1, int(std::ceil(maxY)));
+        const int x0 = std::max(0, int(std::floor(minX))), x1 = std::min(image.width - 1, int(std::ceil(maxX)));
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+                float l[3];
+                if (!barycentric(shape, t, float(x), float(y), l) || !inside(l)) continue;
+                // The same point in the texture frame, sampled bilinearly from the texture
+                // pixels that exist (weights renormalised at the mesh border).
+                const float u = l[0] * frameShape_[2 * t[0]] + l[1] * frameShape_[2 * t[1]] + l[2] * frameShape_[2 * t[2]];
+                const float v = l[0] * frameShape_[2 * t[0] + 1] + l[1] * frameShape_[2 * t[1] + 1] +
+                                l[2] * frameShape_[2 * t[2] + 1];
+                const int iu = int(std::floor(u)), iv = int(std::floor(v));
+                const float fu = u - iu, fv = v - iv;
+                float acc[3] = {0, 0, 0}, wsum = 0;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const int px = iu + dx, py = iv + dy;
+                        if (px < 0 || py < 0 || px >= width_ || py >= height_) continue;
+                        const int idx = rasterIndex_[size_t(py) * width_ + px];
+                        if (idx < 0) continue;
+                        const float w = (dx ? fu : 1 - fu) * (dy ? fv : 1 - fv);
+                        for (int k = 0; k < 3; ++k) acc[k] += w * texture[3 * idx + k];
+                        wsum += w;
+                    }
+                if (wsum < 1e-6f) continue;
+                uint8_t* p = image.pixel(x, y);
+                for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::clamp(std::lround(acc[k] / wsum), 0L, 255L));
+                if (coverage) (*coverage)[size_t(y) * image.width + x] = 1;
+            }
+    }
+}
+
+}  // namespace mp::aam
