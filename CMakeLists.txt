@@ -65,6 +65,7 @@ if(EMSCRIPTEN)
 else()
   add_subdirectory(src/face)
   add_subdirectory(src/cli)
+  add_subdirectory(tools/bench)
 
   enable_testing()
   add_subdirectory(tests/native)

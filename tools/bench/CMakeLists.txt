@@ -1,0 +1,4 @@
+# Benchmarks: tools that print speed figures (never timed asserts in tests).
+add_executable(bench_mfcc bench_mfcc.cpp)
+target_link_libraries(bench_mfcc PRIVATE mp_native)
+target_compile_options(bench_mfcc PRIVATE -Wall -Wextra)
