@@ -4,11 +4,11 @@
 #include <cfloat>
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <stdexcept>
 
 #include <kissfft.hh>
 
+#include "audio/meta_number.hpp"
 #include "audio/pcm.hpp"
 #include "audio/resampler.hpp"
 #include "audio/sliding_buffer.hpp"
@@ -218,16 +218,8 @@ void MfccConfig::validate() const {
     require(deltaWindow >= 1, "deltaWindow must be >= 1");
 }
 
-namespace {
-std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
-}  // namespace
-
 void MfccConfig::save(io::Container& c, const std::string& prefix) const {
-    const auto put = [&](const char* key, double v) { c.setMeta(prefix + "/" + key, number(v)); };
+    const auto put = [&](const char* key, double v) { c.setMeta(prefix + "/" + key, exactNumberText(v)); };
     put("sample_rate", sampleRate);
     put("frame_length_ms", frameLengthMs);
     put("frame_shift_ms", frameShiftMs);

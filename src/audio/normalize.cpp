@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "audio/meta_number.hpp"
 #include "io/container.hpp"
 
 namespace mp::audio {
@@ -37,8 +38,8 @@ void RunningCmvnParams::validate() const {
 void RunningCmvnParams::save(io::Container& c, const std::string& prefix) const {
     c.putVector(prefix + "/prior_mean", prior.mean);
     c.putVector(prefix + "/prior_var", prior.var);
-    c.setMeta(prefix + "/prior_frames", std::to_string(priorFrames));
-    c.setMeta(prefix + "/time_constant_frames", std::to_string(timeConstantFrames));
+    c.setMeta(prefix + "/prior_frames", exactNumberText(priorFrames));
+    c.setMeta(prefix + "/time_constant_frames", exactNumberText(timeConstantFrames));
 }
 
 RunningCmvnParams RunningCmvnParams::load(const io::Container& c, const std::string& prefix) {

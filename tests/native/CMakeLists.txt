@@ -11,6 +11,7 @@ add_executable(mp_tests
   test_audio_resampler.cpp
   test_audio_normalize.cpp
   test_audio_file.cpp
+  test_audio_alloc.cpp
 )
 target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
