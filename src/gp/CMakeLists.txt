@@ -3,4 +3,10 @@ target_sources(mp_core PRIVATE
   kernel.cpp
   gp_likelihood.cpp
   optimize.cpp
+  mlp.cpp
+  dynamics.cpp
+  sgplvm.cpp
+  predictor.cpp
+  sgplvm_inference.cpp
+  viterbi.cpp
 )

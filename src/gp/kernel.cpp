@@ -41,30 +41,34 @@ Kernel& Kernel::addRbf(int inputDim, bool ard, double variance, double inverseWi
     checkDim(inputDim);
     requirePositive(variance, "RBF variance");
     requirePositive(inverseWidth, "RBF inverse width");
-    Term t{KernelTermType::Rbf, ard, Vec(1 + (ard ? inputDim : 1))};
-    t.logp.setConstant(std::log(inverseWidth));
-    t.logp[0] = std::log(variance);
-    terms_.push_back(t);
+    Vec logp = Vec::Constant(1 + (ard ? inputDim : 1), std::log(inverseWidth));
+    logp[0] = std::log(variance);
+    terms_.push_back(makeTerm(KernelTermType::Rbf, ard, logp));
     return *this;
 }
 
 Kernel& Kernel::addLinear(int inputDim, bool ard, double variance) {
     checkDim(inputDim);
     requirePositive(variance, "linear variance");
-    terms_.push_back(Term{KernelTermType::Linear, ard, Vec::Constant(ard ? inputDim : 1, std::log(variance))});
+    terms_.push_back(makeTerm(KernelTermType::Linear, ard, Vec::Constant(ard ? inputDim : 1, std::log(variance))));
     return *this;
 }
 
 Kernel& Kernel::addBias(double variance) {
     requirePositive(variance, "bias variance");
-    terms_.push_back(Term{KernelTermType::Bias, false, Vec::Constant(1, std::log(variance))});
+    terms_.push_back(makeTerm(KernelTermType::Bias, false, Vec::Constant(1, std::log(variance))));
     return *this;
 }
 
 Kernel& Kernel::addWhite(double variance) {
     requirePositive(variance, "white variance");
-    terms_.push_back(Term{KernelTermType::White, false, Vec::Constant(1, std::log(variance))});
+    terms_.push_back(makeTerm(KernelTermType::White, false, Vec::Constant(1, std::log(variance))));
     return *this;
+}
+
+Kernel::Term Kernel::makeTerm(KernelTermType type, bool ard, Vec logp) {
+    Term t{type, ard, logp, logp.array().exp()};
+    return t;
 }
 
 int Kernel::numParams() const {
@@ -90,6 +94,7 @@ void Kernel::setParams(const Vec& logParams) {
     int o = 0;
     for (Term& t : terms_) {
         t.logp = logParams.segment(o, t.logp.size());
+        t.value = t.logp.array().exp();
         o += static_cast<int>(t.logp.size());
     }
 }
@@ -158,16 +163,73 @@ Vec Kernel::diag(const Mat& A) const {
     return d;
 }
 
-double Kernel::diagAt(const Eigen::Ref<const Eigen::RowVectorXd>& a) const {
+double Kernel::diagAt(const ConstRowRef& a) const {
     double d = 0.0;
     for (const Term& t : terms_) {
         if (t.type != KernelTermType::Linear) {
-            d += std::exp(t.logp[0]);
+            d += t.value[0];
         } else {
-            for (int k = 0; k < inputDim_; ++k) d += std::exp(t.logp[t.ard ? k : 0]) * a[k] * a[k];
+            for (int k = 0; k < inputDim_; ++k) d += t.at(k) * a[k] * a[k];
         }
     }
     return d;
+}
+
+void Kernel::crossRow(const ConstRowRef& a, const Mat& B,
+                      RowRef k) const {
+    const Eigen::Index M = B.rows();
+    k.setZero();
+    for (const Term& t : terms_) {
+        const int off = t.type == KernelTermType::Rbf ? 1 : 0;  // first per-dimension value
+        for (Eigen::Index j = 0; j < M; ++j) {
+            switch (t.type) {
+                case KernelTermType::Rbf: {
+                    double d2 = 0.0;
+                    for (int c = 0; c < inputDim_; ++c) {
+                        const double diff = a[c] - B(j, c);
+                        d2 += t.value[t.ard ? off + c : off] * diff * diff;
+                    }
+                    k[j] += t.value[0] * std::exp(-0.5 * d2);
+                    break;
+                }
+                case KernelTermType::Linear:
+                    for (int c = 0; c < inputDim_; ++c) k[j] += t.at(c) * a[c] * B(j, c);
+                    break;
+                case KernelTermType::Bias: k[j] += t.value[0]; break;
+                case KernelTermType::White: break;
+            }
+        }
+    }
+}
+
+void Kernel::crossRowGrad(const ConstRowRef& a, const Mat& B,
+                          const ConstRowRef& g, double gDiag,
+                          RowRef da, RowRef scratch) const {
+    const Eigen::Index M = B.rows();
+    for (const Term& t : terms_) {
+        if (t.type == KernelTermType::Rbf) {
+            // d/da k_j = -k_j W (a - b_j); scratch_j = g_j k_j.
+            for (Eigen::Index j = 0; j < M; ++j) {
+                double d2 = 0.0;
+                for (int c = 0; c < inputDim_; ++c) {
+                    const double diff = a[c] - B(j, c);
+                    d2 += t.value[t.ard ? 1 + c : 1] * diff * diff;
+                }
+                scratch[j] = g[j] * t.value[0] * std::exp(-0.5 * d2);
+            }
+            for (int c = 0; c < inputDim_; ++c) {
+                double s = 0.0;
+                for (Eigen::Index j = 0; j < M; ++j) s += scratch[j] * (a[c] - B(j, c));
+                da[c] -= t.value[t.ard ? 1 + c : 1] * s;
+            }
+        } else if (t.type == KernelTermType::Linear) {
+            for (int c = 0; c < inputDim_; ++c) {
+                double s = 0.0;
+                for (Eigen::Index j = 0; j < M; ++j) s += g[j] * B(j, c);
+                da[c] += t.at(c) * (s + 2.0 * gDiag * a[c]);
+            }
+        }
+    }
 }
 
 void Kernel::crossGrad(const Mat& A, const Mat& B, const Mat& G, Vec* dParams, Mat* dA, Mat* dB) const {

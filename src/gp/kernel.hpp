@@ -6,9 +6,10 @@
 // Gradients are "reverse mode": callers pass G = dL/dK for some scalar L and
 // the kernel accumulates dL/d(log params) and dL/d(inputs), using only
 // matrix products (O(N M q) for K(X, Xu)), never per-entry loops over q.
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include "gp/types.hpp"
 
 namespace mp::io {
 class Container;
@@ -16,8 +17,6 @@ class Container;
 
 namespace mp::gp {
 
-using Mat = Eigen::MatrixXd;
-using Vec = Eigen::VectorXd;
 
 enum class KernelTermType { Rbf, Linear, Bias, White };
 
@@ -45,7 +44,14 @@ public:
     // diag K(A, A) including white.
     Vec diag(const Mat& A) const;
     // k(a, a) for one point (allocation-free).
-    double diagAt(const Eigen::Ref<const Eigen::RowVectorXd>& a) const;
+    double diagAt(const ConstRowRef& a) const;
+
+    // Single-point forms for prediction, allocation-free: k = k(a, B) without
+    // white; da += d/da [sum_j g_j k(a, b_j) + gDiag k(a, a)] (scratch: B.rows()).
+    void crossRow(const ConstRowRef& a, const Mat& B, RowRef k) const;
+    void crossRowGrad(const ConstRowRef& a, const Mat& B,
+                      const ConstRowRef& g, double gDiag, RowRef da,
+                      RowRef scratch) const;
 
     // Accumulate (+=) the gradient of L given G = dL/dK(A, B). Null outputs are skipped.
     void crossGrad(const Mat& A, const Mat& B, const Mat& G, Vec* dParams, Mat* dA, Mat* dB) const;
@@ -62,7 +68,10 @@ private:
         KernelTermType type;
         bool ard = false;
         Vec logp;  // Rbf: [variance, inverse widths...]; Linear: [variances...]; Bias/White: [variance]
+        Vec value; // exp(logp), kept in step for the per-point loops
+        double at(int k) const { return value[ard ? k : 0]; }  // linear term: variance of dimension k
     };
+    static Term makeTerm(KernelTermType type, bool ard, Vec logp);
     void checkDim(int inputDim);
     void checkInputs(const Mat& A, const char* what) const;
     static Vec perDim(const Term& t, int first, int dim);

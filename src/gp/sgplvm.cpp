@@ -1,0 +1,314 @@
+#include "gp/sgplvm.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "gp/random.hpp"
+
+namespace mp::gp {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("SgplvmConfig: " + what);
+}
+
+Approx dynamicsApprox(const SgplvmConfig& cfg) { return cfg.approx; }
+bool sparse(Approx a) { return a != Approx::Exact; }
+
+Mat concatRows(const std::vector<Eigen::MatrixXf>& seqs) {
+    Eigen::Index rows = 0;
+    for (const auto& s : seqs) rows += s.rows();
+    Mat out(rows, seqs.front().cols());
+    Eigen::Index r = 0;
+    for (const auto& s : seqs) {
+        out.middleRows(r, s.rows()) = s.cast<double>();
+        r += s.rows();
+    }
+    return out;
+}
+
+double meanVariance(const Mat& centred) { return centred.squaredNorm() / static_cast<double>(centred.size()); }
+
+GpComponent observationGp(const Mat& centred, int q) {
+    const double v = std::max(meanVariance(centred), 1e-12);
+    GpComponent c;
+    c.kernel.addRbf(q, true, v, 1.0).addBias(0.1 * v);
+    c.logBeta = -std::log(0.1 * v);  // start with noise at 10% of the variance
+    return c;
+}
+
+// Cholesky failures at trial points become +inf so the optimiser backs off.
+Objective guarded(const SgplvmObjective& obj) {
+    return [&obj](const Vec& theta, Vec& grad) {
+        try {
+            return obj(theta, grad);
+        } catch (const std::runtime_error&) {
+            grad.setZero();
+            return std::numeric_limits<double>::infinity();
+        }
+    };
+}
+
+}  // namespace
+
+void SgplvmConfig::validate() const {
+    require(latentDim >= 1, "latentDim must be >= 1");
+    require(approx == Approx::Exact || numInducing >= 1, "numInducing must be >= 1 for a sparse GP");
+    require(mlpHidden >= 1, "mlpHidden must be >= 1");
+    require(past >= 0 && future >= 0, "past and future must be >= 0");
+    require(mlpWeightDecay >= 0.0, "mlpWeightDecay must be >= 0");
+    require(mlpInitIterations >= 0 && maxIterations >= 0, "iteration counts must be >= 0");
+    require(dynamicsNoiseVar > 0.0, "dynamicsNoiseVar must be > 0");
+    require(dynamicsWeight >= 0.0, "dynamicsWeight must be >= 0");
+    require(!dynamics || approx == Approx::Exact || dynamicsInducing >= 1, "dynamicsInducing must be >= 1");
+}
+
+SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
+                          const SgplvmConfig& cfg) {
+    if (audioSeqs.empty()) throw std::invalid_argument("SGPLVM: no training sequences");
+    if (audioSeqs.size() != visualSeqs.size())
+        throw std::invalid_argument("SGPLVM: " + std::to_string(audioSeqs.size()) + " audio but " +
+                                    std::to_string(visualSeqs.size()) + " visual sequences");
+    SgplvmData d;
+    int start = 0;
+    for (size_t i = 0; i < audioSeqs.size(); ++i) {
+        const auto &a = audioSeqs[i], &v = visualSeqs[i];
+        const std::string which = "SGPLVM: sequence " + std::to_string(i);
+        if (a.rows() == 0) throw std::invalid_argument(which + " is empty");
+        if (a.rows() != v.rows())
+            throw std::invalid_argument(which + " has " + std::to_string(a.rows()) + " audio but " +
+                                        std::to_string(v.rows()) + " visual frames");
+        if (a.cols() != audioSeqs[0].cols() || v.cols() != visualSeqs[0].cols())
+            throw std::invalid_argument(which + " has a different feature dimension");
+        if (!a.allFinite() || !v.allFinite()) throw std::invalid_argument(which + " contains NaN/Inf");
+        d.spans.push_back({start, static_cast<int>(a.rows())});
+        start += static_cast<int>(a.rows());
+    }
+    const Mat Y = concatRows(audioSeqs), Z = concatRows(visualSeqs);
+    d.audioMean = Y.colwise().mean();
+    d.visualMean = Z.colwise().mean();
+    d.Y = Y.rowwise() - d.audioMean;
+    d.Z = Z.rowwise() - d.visualMean;
+    // The back-constraint sees the uncentred frames: the synthesiser feeds it the same.
+    d.U.resize(Y.rows(), Y.cols() * (cfg.past + 1 + cfg.future));
+    for (const SequenceSpan& s : d.spans)
+        d.U.middleRows(s.start, s.length) = contextWindows(Y.middleRows(s.start, s.length), cfg.past, cfg.future);
+    d.transitions = makeTransitions(d.spans, start);
+    return d;
+}
+
+Mat pcaLatentInit(const Mat& Y, const Mat& Z, int q) {
+    if (q > Y.cols() + Z.cols())
+        throw std::invalid_argument("SGPLVM: latent dimension exceeds the data dimension");
+    // Scale each view to unit total variance so neither dominates the components.
+    const double N = static_cast<double>(Y.rows());
+    Mat C(Y.rows(), Y.cols() + Z.cols());
+    C << Y / std::sqrt(std::max(Y.squaredNorm() / N, 1e-300)), Z / std::sqrt(std::max(Z.squaredNorm() / N, 1e-300));
+    const Eigen::SelfAdjointEigenSolver<Mat> eig((C.transpose() * C) / N);
+    Mat V = eig.eigenvectors().rightCols(q).rowwise().reverse();  // descending eigenvalues
+    for (int k = 0; k < q; ++k) {  // canonical sign: largest entry positive
+        Eigen::Index i;
+        V.col(k).cwiseAbs().maxCoeff(&i);
+        if (V(i, k) < 0) V.col(k) *= -1.0;
+    }
+    Mat X = C * V;
+    const double s = std::sqrt(X.col(0).squaredNorm() / N);
+    return X / std::max(s, 1e-300);
+}
+
+// ---- Objective ---------------------------------------------------------------
+
+SgplvmObjective::SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape)
+    : data_(data), cfg_(cfg), shape_(shape) {
+    numParams_ = static_cast<int>(pack(shape).size());
+}
+
+Vec SgplvmObjective::pack(const SgplvmParams& p) const {
+    std::vector<double> v;
+    auto put = [&](const double* x, Eigen::Index n) { v.insert(v.end(), x, x + n); };
+    auto putVec = [&](const Vec& x) { put(x.data(), x.size()); };
+    if (cfg_.backConstraint)
+        putVec(p.mlp.params());
+    else
+        put(p.X.data(), p.X.size());
+    if (sparse(cfg_.approx)) {
+        put(p.audio.inducing.data(), p.audio.inducing.size());
+        if (!cfg_.sharedInducing) put(p.visual.inducing.data(), p.visual.inducing.size());
+    }
+    if (cfg_.dynamics && sparse(dynamicsApprox(cfg_))) put(p.dyn.inducing.data(), p.dyn.inducing.size());
+    putVec(p.audio.kernel.params());
+    v.push_back(p.audio.logBeta);
+    putVec(p.visual.kernel.params());
+    v.push_back(p.visual.logBeta);
+    if (cfg_.dynamics) {
+        putVec(p.dyn.kernel.params());
+        if (cfg_.learnDynamicsNoise) v.push_back(p.dyn.logBeta);
+    }
+    return Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+void SgplvmObjective::unpack(const Vec& theta, SgplvmParams& p) const {
+    if (theta.size() != numParams_)
+        throw std::invalid_argument("SgplvmObjective: expected " + std::to_string(numParams_) + " parameters");
+    Eigen::Index o = 0;
+    auto take = [&](double* x, Eigen::Index n) {
+        Eigen::Map<Vec>(x, n) = theta.segment(o, n);
+        o += n;
+    };
+    auto takeVec = [&](Eigen::Index n) {
+        o += n;
+        return Vec(theta.segment(o - n, n));
+    };
+    if (cfg_.backConstraint)
+        p.mlp.setParams(takeVec(p.mlp.numParams()));
+    else
+        take(p.X.data(), p.X.size());
+    if (sparse(cfg_.approx)) {
+        take(p.audio.inducing.data(), p.audio.inducing.size());
+        if (cfg_.sharedInducing)
+            p.visual.inducing = p.audio.inducing;
+        else
+            take(p.visual.inducing.data(), p.visual.inducing.size());
+    }
+    if (cfg_.dynamics && sparse(dynamicsApprox(cfg_))) take(p.dyn.inducing.data(), p.dyn.inducing.size());
+    p.audio.kernel.setParams(takeVec(p.audio.kernel.numParams()));
+    p.audio.logBeta = theta[o++];
+    p.visual.kernel.setParams(takeVec(p.visual.kernel.numParams()));
+    p.visual.logBeta = theta[o++];
+    if (cfg_.dynamics) {
+        p.dyn.kernel.setParams(takeVec(p.dyn.kernel.numParams()));
+        if (cfg_.learnDynamicsNoise) p.dyn.logBeta = theta[o++];
+    }
+}
+
+Mat SgplvmObjective::latent(const SgplvmParams& p) const { return cfg_.backConstraint ? p.mlp.forward(data_.U) : p.X; }
+
+double SgplvmObjective::evaluate(const Vec& theta, Vec* grad, Terms* terms) const {
+    SgplvmParams p = shape_;
+    unpack(theta, p);
+    const Mat X = latent(p);
+    GpGradient gA, gZ, gD;
+    const bool wantGrad = grad != nullptr;
+    Terms t;
+    t.audio = gpLogLikelihood(p.audio.kernel, p.audio.logBeta, X, data_.Y, cfg_.approx, p.audio.inducing,
+                              wantGrad ? &gA : nullptr);
+    t.visual = gpLogLikelihood(p.visual.kernel, p.visual.logBeta, X, data_.Z, cfg_.approx, p.visual.inducing,
+                               wantGrad ? &gZ : nullptr);
+    Mat dXdyn = Mat::Zero(X.rows(), X.cols());
+    if (cfg_.dynamics)
+        t.dynamics = dynamicsLogPrior(p.dyn.kernel, p.dyn.logBeta, X, data_.transitions, dynamicsApprox(cfg_),
+                                      p.dyn.inducing, wantGrad ? &dXdyn : nullptr, wantGrad ? &gD : nullptr);
+    if (cfg_.backConstraint) t.weightPrior = -0.5 * cfg_.mlpWeightDecay * p.mlp.weightSquaredNorm();
+    if (terms) *terms = t;
+    const double w = cfg_.dynamicsWeight;
+    const double f = -(t.audio + t.visual + w * t.dynamics + t.weightPrior);
+    if (!grad) return f;
+
+    // Assemble the gradient in a parameter-shaped struct, then pack it (negated).
+    SgplvmParams G = p;
+    const Mat dX = gA.dX + gZ.dX + w * dXdyn;
+    if (cfg_.backConstraint) {
+        Vec dW = Vec::Zero(p.mlp.numParams());
+        p.mlp.backward(data_.U, dX, dW);
+        p.mlp.addWeightDecayGrad(-cfg_.mlpWeightDecay, dW);
+        G.mlp.setParams(dW);
+    } else {
+        G.X = dX;
+    }
+    if (sparse(cfg_.approx)) {
+        G.audio.inducing = gA.dXu;
+        G.visual.inducing = gZ.dXu;
+        if (cfg_.sharedInducing) G.audio.inducing += gZ.dXu;
+    }
+    G.audio.kernel.setParams(gA.dKernel);
+    G.audio.logBeta = gA.dLogBeta;
+    G.visual.kernel.setParams(gZ.dKernel);
+    G.visual.logBeta = gZ.dLogBeta;
+    if (cfg_.dynamics) {
+        if (sparse(dynamicsApprox(cfg_))) G.dyn.inducing = w * gD.dXu;
+        G.dyn.kernel.setParams(w * gD.dKernel);
+        G.dyn.logBeta = w * gD.dLogBeta;
+    }
+    *grad = -pack(G);
+    return f;
+}
+
+double SgplvmObjective::operator()(const Vec& theta, Vec& grad) const { return evaluate(theta, &grad, nullptr); }
+
+SgplvmObjective::Terms SgplvmObjective::terms(const Vec& theta) const {
+    Terms t;
+    evaluate(theta, nullptr, &t);
+    return t;
+}
+
+// ---- Training ----------------------------------------------------------------
+
+SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
+                        const SgplvmConfig& cfg, const IterationCallback& callback, std::function<double()> clock) {
+    cfg.validate();
+    SgplvmModel m;
+    m.config = cfg;
+    m.data = makeSgplvmData(audioSeqs, visualSeqs, cfg);
+    const SgplvmData& d = m.data;
+    const int N = static_cast<int>(d.Y.rows()), q = cfg.latentDim;
+    Rng rng(cfg.seed);
+
+    const Mat X0 = pcaLatentInit(d.Y, d.Z, q);
+    SgplvmParams& p = m.params;
+    Mat X = X0;
+    if (cfg.backConstraint) {
+        // Fit g to the initial latent so the joint optimisation starts from it.
+        p.mlp = Mlp(static_cast<int>(d.U.cols()), cfg.mlpHidden, q);
+        p.mlp.initRandom(rng.next());
+        Mlp probe = p.mlp;
+        const Objective fit = [&](const Vec& w, Vec& g) {
+            probe.setParams(w);
+            const Mat R = probe.forward(d.U) - X0;
+            g.setZero();
+            probe.backward(d.U, R, g);
+            probe.addWeightDecayGrad(cfg.mlpWeightDecay, g);
+            return 0.5 * R.squaredNorm() + 0.5 * cfg.mlpWeightDecay * probe.weightSquaredNorm();
+        };
+        OptimizeOptions o;
+        o.maxIterations = cfg.mlpInitIterations;
+        p.mlp.setParams(minimize(Optimizer::Scg, fit, p.mlp.params(), o).x);
+        X = p.mlp.forward(d.U);
+    }
+    p.X = X;
+    p.audio = observationGp(d.Y, q);
+    p.visual = observationGp(d.Z, q);
+    if (sparse(cfg.approx)) {
+        const int M = std::min(cfg.numInducing, N);
+        p.audio.inducing = gatherRows(X, rng.sample(N, M));
+        p.visual.inducing = cfg.sharedInducing ? p.audio.inducing : gatherRows(X, rng.sample(N, M));
+    }
+    if (cfg.dynamics) {
+        p.dyn.kernel.addRbf(q, false, 1.0, 1.0).addLinear(q, false, 1.0).addBias(0.1);
+        p.dyn.logBeta = -std::log(cfg.dynamicsNoiseVar);
+        const int T = static_cast<int>(d.transitions.from.size());
+        if (sparse(dynamicsApprox(cfg)) && T > 0) {
+            std::vector<int> rows;
+            for (int i : rng.sample(T, std::min(cfg.dynamicsInducing, T))) rows.push_back(d.transitions.from[i]);
+            p.dyn.inducing = gatherRows(X, rows);
+        }
+    }
+
+    const SgplvmObjective obj(d, cfg, p);
+    OptimizeOptions o;
+    o.maxIterations = cfg.maxIterations;
+    o.callback = callback;
+    o.clock = clock ? std::move(clock) : [] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    };
+    m.optimisation = minimize(cfg.optimizer, guarded(obj), obj.pack(p), o);
+    obj.unpack(m.optimisation.x, p);
+    m.X = obj.latent(p);
+    p.X = m.X;
+    return m;
+}
+
+}  // namespace mp::gp

@@ -1,0 +1,243 @@
+// GP regression and prediction, the predictive density gradient, the GPDM
+// dynamics prior, the MLP back-constraint and Viterbi.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gp/dynamics.hpp"
+#include "gp/mlp.hpp"
+#include "gp/optimize.hpp"
+#include "gp/predictor.hpp"
+#include "gp/viterbi.hpp"
+#include "gp_fd_check.hpp"
+#include "io/container.hpp"
+
+using namespace mp::gp;
+using mp::test::fdMaxError;
+using mp::test::flat;
+using mp::test::unflat;
+
+namespace {
+Mat randn(int r, int c, unsigned seed, double scale = 1.0) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, scale);
+    Mat m(r, c);
+    for (int i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+}
+}  // namespace
+
+TEST(GpRegression, ExactGpRecoversAKnownFunction) {
+    // y = sin(3x) + 0.5 x with noise sd 0.05 on 40 points of [-2, 2]; hyperparameters by maximum likelihood.
+    const int N = 40;
+    Mat X(N, 1), Y(N, 1);
+    const Mat noise = randn(N, 1, 7, 0.05);
+    for (int i = 0; i < N; ++i) {
+        X(i, 0) = -2.0 + 4.0 * i / (N - 1);
+        Y(i, 0) = std::sin(3.0 * X(i, 0)) + 0.5 * X(i, 0) + noise(i, 0);
+    }
+    Kernel k;
+    k.addRbf(1, false, 1.0, 1.0).addBias(0.1);
+    const Objective negLik = [&](const Vec& th, Vec& g) {
+        Kernel kk = k;
+        kk.setParams(th.head(kk.numParams()));
+        GpGradient gr;
+        const double L = gpLogLikelihood(kk, th[th.size() - 1], X, Y, Approx::Exact, Mat(), &gr);
+        g << -gr.dKernel, -gr.dLogBeta;
+        return -L;
+    };
+    Vec th0(k.numParams() + 1);
+    th0 << k.params(), std::log(10.0);
+    OptimizeOptions opt;
+    opt.maxIterations = 200;
+    const OptimizeResult r = minimize(Optimizer::Scg, negLik, th0, opt);
+    k.setParams(r.x.head(k.numParams()));
+    EXPECT_NEAR(std::exp(-0.5 * r.x[r.x.size() - 1]), 0.05, 0.03);  // learnt noise sd
+    const GpPredictor p = GpPredictor::make(k, r.x[r.x.size() - 1], X, Y, Approx::Exact, Mat(), Eigen::RowVectorXd::Zero(1));
+    PredictorWorkspace ws(p);
+    double worst = 0.0;
+    Eigen::RowVectorXd x(1), mean(1);
+    for (double t = -1.9; t <= 1.9; t += 0.01) {
+        x[0] = t;
+        const double var = gpPredict(p, x, mean, ws);
+        worst = std::max(worst, std::abs(mean[0] - (std::sin(3 * t) + 0.5 * t)));
+        EXPECT_GT(var, 0.0);
+    }
+    EXPECT_LT(worst, 0.06);
+    // Far from the data the variance returns to the prior's.
+    x[0] = 10.0;
+    EXPECT_GT(gpPredict(p, x, mean, ws), 0.9 * k.diagAt(x));
+}
+
+class PredictorCase : public ::testing::TestWithParam<Approx> {};
+
+TEST_P(PredictorCase, PredictiveDensityGradientMatchesFiniteDifferences) {
+    const int N = 20, q = 3, D = 4;
+    const Mat X = randn(N, q, 1), Y = randn(N, D, 2), Xu = randn(6, q, 3);
+    Kernel k;
+    k.addRbf(q, true, 1.2, 0.6).addLinear(q, true, 0.3).addBias(0.1).addWhite(0.01);
+    const GpPredictor p = GpPredictor::make(k, std::log(15.0), X, Y, GetParam(), Xu, randn(1, D, 4));
+    PredictorWorkspace ws(p);
+    const Eigen::RowVectorXd x0 = randn(1, q, 5), y0 = randn(1, D, 6);
+    Eigen::RowVectorXd dx = Eigen::RowVectorXd::Zero(q), dy = Eigen::RowVectorXd::Zero(D);
+    RowRef rdx(dx), rdy(dy);
+    gpPredictiveLogDensity(p, x0, y0, &rdx, &rdy, ws);
+    EXPECT_LT(fdMaxError([&](const Vec& v) { return gpPredictiveLogDensity(p, v.transpose(), y0, nullptr, nullptr, ws); },
+                         x0.transpose(), dx.transpose()),
+              1e-6);
+    EXPECT_LT(fdMaxError([&](const Vec& v) { return gpPredictiveLogDensity(p, x0, v.transpose(), nullptr, nullptr, ws); },
+                         y0.transpose(), dy.transpose()),
+              1e-6);
+    // The single-point kernel row equals the batch kernel.
+    Eigen::RowVectorXd row(p.numSupport());
+    k.crossRow(x0, p.support, row);
+    EXPECT_LT((row - k.cross(x0, p.support)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_P(PredictorCase, SparseMeanMatchesExactWithInducingPointsAtTheData) {
+    const int N = 12, q = 2;
+    const Mat X = randn(N, q, 8), Y = randn(N, 2, 9);
+    Kernel k;
+    k.addRbf(q, true, 1.0, 0.7).addBias(0.1);
+    const GpPredictor exact = GpPredictor::make(k, std::log(20.0), X, Y, Approx::Exact, Mat(), Eigen::RowVectorXd::Zero(2));
+    const GpPredictor other = GpPredictor::make(k, std::log(20.0), X, Y, GetParam(), X, Eigen::RowVectorXd::Zero(2));
+    PredictorWorkspace we(exact), wo(other);
+    Eigen::RowVectorXd me(2), mo(2);
+    for (int i = 0; i < 5; ++i) {
+        const Eigen::RowVectorXd x = randn(1, q, 100 + i);
+        const double ve = gpPredict(exact, x, me, we), vo = gpPredict(other, x, mo, wo);
+        EXPECT_LT((me - mo).cwiseAbs().maxCoeff(), 1e-3);
+        EXPECT_NEAR(ve, vo, 1e-3);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllApproximations, PredictorCase, ::testing::Values(Approx::Exact, Approx::Dtc, Approx::Fitc),
+                         [](const auto& info) { return std::string(approxName(info.param)); });
+
+TEST(GpPredictorIo, SaveLoadKeepsPredictions) {
+    const Mat X = randn(30, 2, 1), Y = randn(30, 3, 2);
+    Kernel k;
+    k.addRbf(2, true).addBias(0.1);
+    const GpPredictor p = GpPredictor::make(k, std::log(10.0), X, Y, Approx::Fitc, X.topRows(8), randn(1, 3, 3));
+    mp::io::Container c("test");
+    p.save(c, "p/");
+    const std::vector<uint8_t> bytes = c.serialize();
+    const GpPredictor l = GpPredictor::load(mp::io::Container::parse(bytes.data(), bytes.size()), "p/");
+    PredictorWorkspace wp(p), wl(l);
+    Eigen::RowVectorXd a(3), b(3);
+    const Eigen::RowVectorXd x = randn(1, 2, 4);
+    EXPECT_NEAR(gpPredict(p, x, a, wp), gpPredict(l, x, b, wl), 1e-4);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-4);
+    mp::io::Container bad("test");
+    p.save(bad, "p/");
+    bad.putMatrix("p/alpha", Eigen::MatrixXf::Zero(3, 3));
+    EXPECT_THROW(GpPredictor::load(bad, "p/"), mp::io::FormatError);
+}
+
+TEST(GpDynamics, PriorGradientMatchesFiniteDifferencesAndNeverCrossesSequences) {
+    const int q = 2;
+    const std::vector<SequenceSpan> spans = {{0, 5}, {5, 1}, {6, 4}};
+    const Transitions tr = makeTransitions(spans, 10);
+    ASSERT_EQ(tr.from.size(), 7u);  // 4 + 0 + 3 transitions
+    for (size_t i = 0; i < tr.from.size(); ++i) {
+        EXPECT_EQ(tr.to[i], tr.from[i] + 1);
+        EXPECT_NE(tr.to[i], 5);  // frame 5 starts a sequence: never a target
+        EXPECT_NE(tr.to[i], 6);
+    }
+    const Mat X = randn(10, q, 3);
+    const Mat Xu = randn(3, q, 4);
+    Kernel k;
+    k.addRbf(q, false, 1.0, 1.0).addLinear(q, false, 0.5).addBias(0.1);
+    for (Approx a : {Approx::Exact, Approx::Dtc, Approx::Fitc}) {
+        Mat dX = Mat::Zero(10, q);
+        GpGradient g;
+        dynamicsLogPrior(k, std::log(50.0), X, tr, a, Xu, &dX, &g);
+        auto L = [&](const Kernel& kk, const Mat& x, const Mat& u) {
+            return dynamicsLogPrior(kk, std::log(50.0), x, tr, a, u, nullptr, nullptr);
+        };
+        EXPECT_LT(fdMaxError([&](const Vec& v) { return L(k, unflat(v, 10, q), Xu); }, flat(X), flat(dX)), 1e-6)
+            << approxName(a);
+        Kernel kk = k;
+        EXPECT_LT(fdMaxError([&](const Vec& v) { kk.setParams(v); return L(kk, X, Xu); }, k.params(), g.dKernel), 1e-6);
+        if (a != Approx::Exact)
+            EXPECT_LT(fdMaxError([&](const Vec& v) { return L(k, X, unflat(v, 3, q)); }, flat(Xu), flat(g.dXu)), 1e-6);
+    }
+    EXPECT_THROW(makeTransitions({{0, 5}, {4, 3}}, 10), std::invalid_argument);
+    EXPECT_THROW(makeTransitions({{0, 11}}, 10), std::invalid_argument);
+    EXPECT_THROW(makeTransitions({{0, 0}}, 10), std::invalid_argument);
+}
+
+TEST(GpDynamics, PriorIsTheGpOfWithinSequencePairsPlusFirstPointPriors) {
+    // Independent reference built by hand: sequences {0,1,2} and {3,4,5}; the
+    // pair (2 -> 3) across the boundary must not appear.
+    Kernel k;
+    k.addRbf(1, false).addLinear(1, false).addBias(0.1);
+    Mat X(6, 1);
+    X << 0.1, 0.25, 0.3, 2.0, 2.1, 2.4;
+    Mat Xin(4, 1), Xout(4, 1);
+    Xin << 0.1, 0.25, 2.0, 2.1;
+    Xout << 0.25, 0.3, 2.1, 2.4;
+    const double ref = gpLogLikelihood(k, 3.0, Xin, Xout, Approx::Exact, Mat(), nullptr) -
+                       0.5 * (0.1 * 0.1 + 2.0 * 2.0) - std::log(2.0 * M_PI);
+    const Transitions two = makeTransitions({{3, 3}, {0, 3}}, 6);  // order of spans does not matter
+    EXPECT_NEAR(dynamicsLogPrior(k, 3.0, X, two, Approx::Exact, Mat(), nullptr, nullptr), ref, 1e-10);
+    const Transitions one = makeTransitions({{0, 6}}, 6);
+    EXPECT_GT(std::abs(dynamicsLogPrior(k, 3.0, X, one, Approx::Exact, Mat(), nullptr, nullptr) - ref), 1e-3);
+}
+
+TEST(GpMlp, BackwardMatchesFiniteDifferencesAndForwardOneMatchesBatch) {
+    Mlp m(5, 4, 2);
+    m.initRandom(3);
+    const Mat U = randn(7, 5, 1), R = randn(7, 2, 2);
+    Vec g = Vec::Zero(m.numParams());
+    m.backward(U, R, g);
+    m.addWeightDecayGrad(0.3, g);
+    Mlp mm = m;
+    EXPECT_LT(fdMaxError(
+                  [&](const Vec& p) {
+                      mm.setParams(p);
+                      return mm.forward(U).cwiseProduct(R).sum() + 0.15 * mm.weightSquaredNorm();
+                  },
+                  m.params(), g),
+              1e-7);
+    Eigen::RowVectorXd h(4), x(2);
+    m.forwardOne(U.row(3), h, x);
+    EXPECT_LT((x - m.forward(U).row(3)).cwiseAbs().maxCoeff(), 1e-12);
+    const Mat W = contextWindows(U, 1, 2);
+    ASSERT_EQ(W.cols(), 20);
+    EXPECT_EQ(W.row(0).segment(0, 5), U.row(0));  // clamped past
+    EXPECT_EQ(W.row(0).segment(5, 5), U.row(0));  // the frame itself
+    EXPECT_EQ(W.row(6).segment(15, 5), U.row(6)); // clamped future
+    EXPECT_EQ(W.row(3).segment(10, 5), U.row(4));
+}
+
+TEST(GpViterbi, ReturnsTheBestPathOfAHandCheckedProblem) {
+    // Two states, three frames. Emissions favour state 0, 1, 0 frame by frame,
+    // but switching costs log 0.1 and staying log 0.9; initial prior uniform.
+    Mat logTrans(2, 2);
+    logTrans << std::log(0.9), std::log(0.1), std::log(0.1), std::log(0.9);
+    Mat logEmit(3, 2);
+    logEmit << std::log(0.8), std::log(0.2), std::log(0.4), std::log(0.6), std::log(0.8), std::log(0.2);
+    const Vec init = Vec::Constant(2, std::log(0.5));
+    // Path 0,0,0: .5*.8*.9*.4*.9*.8 = .10368; 0,1,0: .5*.8*.1*.6*.1*.8 = .00192 (greedy); so 0,0,0.
+    EXPECT_EQ(viterbi(logTrans, logEmit, init), (std::vector<int>{0, 0, 0}));
+    // Make frame 1 strongly state 1 and switching cheap: now 0,1,0 wins.
+    logTrans << std::log(0.5), std::log(0.5), std::log(0.5), std::log(0.5);
+    EXPECT_EQ(viterbi(logTrans, logEmit, init), (std::vector<int>{0, 1, 0}));
+    // Against brute force on a random 3-state, 5-frame problem.
+    const Mat A = randn(3, 3, 1), E = randn(5, 3, 2);
+    const Vec I = randn(3, 1, 3);
+    double best = -1e300;
+    std::vector<int> bestPath;
+    for (int code = 0; code < 243; ++code) {
+        std::vector<int> path(5);
+        int c = code;
+        for (int t = 0; t < 5; ++t, c /= 3) path[t] = c % 3;
+        double s = I[path[0]] + E(0, path[0]);
+        for (int t = 1; t < 5; ++t) s += A(path[t - 1], path[t]) + E(t, path[t]);
+        if (s > best) best = s, bestPath = path;
+    }
+    EXPECT_EQ(viterbi(A, E, I), bestPath);
+    EXPECT_THROW(viterbi(A, E.leftCols(2), I), std::invalid_argument);
+}
