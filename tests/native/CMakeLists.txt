@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test binary; each module adds its test file here.
 add_executable(mp_tests
   test_container.cpp
+  test_gp_sgplvm.cpp
   test_gp_predict.cpp
   test_gp_optimize.cpp
   test_gp_kernel.cpp

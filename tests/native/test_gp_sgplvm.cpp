@@ -1,0 +1,246 @@
+// The shared GP-LVM: gradients of the training objective (back-constraint,
+// dynamics, every approximation) and of the test-time objective, learning on
+// synthetic two-view data with a known 2-D latent, reproducibility, and the
+// inference model's save/load.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gp/random.hpp"
+#include "gp/sgplvm.hpp"
+#include "gp/sgplvm_inference.hpp"
+#include "gp_fd_check.hpp"
+#include "io/container.hpp"
+
+using namespace mp::gp;
+using mp::test::fdMaxError;
+
+namespace {
+
+// Two views of a figure-of-eight latent trajectory s_t, each sequence with
+// its own phase and speed: audio y = tanh(A s + a) (6-D), visual z = a
+// quadratic map of s (4-D), both with a little noise.
+struct Synthetic {
+    std::vector<Eigen::MatrixXf> audio, visual;
+};
+
+Synthetic makeSynthetic(int numSeqs, int length, uint64_t seed) {
+    Rng rng(seed);
+    Rng fixedMaps(12345);  // the same observation maps for every call
+    Mat A(6, 2), a(1, 6), B(4, 4);
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = 1.2 * fixedMaps.normal();
+    for (int i = 0; i < a.size(); ++i) a.data()[i] = 0.3 * fixedMaps.normal();
+    for (int i = 0; i < B.size(); ++i) B.data()[i] = fixedMaps.normal();
+    Synthetic s;
+    for (int n = 0; n < numSeqs; ++n) {
+        const double phase = 6.283 * rng.uniform(), speed = 0.08 + 0.08 * rng.uniform();
+        Eigen::MatrixXf y(length, 6), z(length, 4);
+        for (int t = 0; t < length; ++t) {
+            const double th = phase + speed * t;
+            const Eigen::RowVector2d st(std::cos(th), std::sin(2.0 * th));
+            Eigen::RowVectorXd yt = ((st * A.transpose()) + a).array().tanh();
+            Eigen::RowVector4d feats(st[0], st[1], st[0] * st[1], st[0] * st[0]);
+            Eigen::RowVectorXd zt = feats * B;
+            for (int k = 0; k < 6; ++k) yt[k] += 0.03 * rng.normal();
+            for (int k = 0; k < 4; ++k) zt[k] += 0.02 * rng.normal();
+            y.row(t) = yt.cast<float>();
+            z.row(t) = zt.cast<float>();
+        }
+        s.audio.push_back(y);
+        s.visual.push_back(z);
+    }
+    return s;
+}
+
+SgplvmConfig smallConfig() {
+    SgplvmConfig c;
+    c.latentDim = 2;
+    c.numInducing = 5;
+    c.dynamicsInducing = 4;
+    c.mlpHidden = 3;
+    c.past = 1;
+    c.future = 1;
+    c.mlpInitIterations = 10;
+    c.maxIterations = 0;  // initialisation only
+    return c;
+}
+
+double rms(const Mat& a, const Mat& b) { return std::sqrt((a - b).squaredNorm() / a.size()); }
+
+}  // namespace
+
+struct ObjectiveCase {
+    const char* name;
+    Approx approx;
+    bool backConstraint, sharedInducing, learnDynamicsNoise;
+};
+
+class SgplvmGradient : public ::testing::TestWithParam<ObjectiveCase> {};
+
+TEST_P(SgplvmGradient, TrainingObjectiveMatchesFiniteDifferences) {
+    const ObjectiveCase oc = GetParam();
+    const Synthetic data = makeSynthetic(3, 8, 1);
+    SgplvmConfig cfg = smallConfig();
+    cfg.approx = oc.approx;
+    cfg.backConstraint = oc.backConstraint;
+    cfg.sharedInducing = oc.sharedInducing;
+    cfg.learnDynamicsNoise = oc.learnDynamicsNoise;
+    cfg.dynamicsWeight = 0.7;
+    const SgplvmModel m = trainSgplvm(data.audio, data.visual, cfg);
+    const SgplvmObjective obj(m.data, cfg, m.params);
+    const Vec theta = obj.pack(m.params);
+    Vec g(theta.size());
+    const double f = obj(theta, g);
+    EXPECT_TRUE(std::isfinite(f));
+    const SgplvmObjective::Terms t = obj.terms(theta);
+    EXPECT_NEAR(f, -(t.audio + t.visual + 0.7 * t.dynamics + t.weightPrior), 1e-9 * std::abs(f));
+    Vec scratch(theta.size());
+    EXPECT_LT(fdMaxError([&](const Vec& th) { return obj(th, scratch); }, theta, g), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, SgplvmGradient,
+    ::testing::Values(ObjectiveCase{"fitc_backconstrained", Approx::Fitc, true, false, false},
+                      ObjectiveCase{"dtc_shared_inducing_learnt_dyn_noise", Approx::Dtc, true, true, true},
+                      ObjectiveCase{"exact_free_latent", Approx::Exact, false, false, false},
+                      ObjectiveCase{"fitc_free_latent_shared", Approx::Fitc, false, true, false}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(SgplvmInferenceGradient, TestTimeObjectiveMatchesFiniteDifferences) {
+    const Synthetic data = makeSynthetic(3, 8, 2);
+    for (Approx a : {Approx::Exact, Approx::Fitc}) {
+        SgplvmConfig cfg = smallConfig();
+        cfg.approx = a;
+        const SgplvmModel m = trainSgplvm(data.audio, data.visual, cfg);
+        const SgplvmInference inf = SgplvmInference::fromModel(m, 10);
+        const Mat Ystar = data.audio[1].topRows(5).cast<double>();
+        const Mat X0 = m.X.middleRows(8, 5).array() + 0.1;
+        const Eigen::RowVectorXd prev = m.X.row(3);
+        for (const Eigen::RowVectorXd* p : {static_cast<const Eigen::RowVectorXd*>(nullptr), &prev}) {
+            Mat G;
+            inf.testLogDensity(X0, Ystar, p, &G);
+            EXPECT_LT(fdMaxError([&](const Vec& v) {
+                          return inf.testLogDensity(Eigen::Map<const Mat>(v.data(), 5, 2), Ystar, p, nullptr);
+                      },
+                                 Eigen::Map<const Vec>(X0.data(), X0.size()), Eigen::Map<const Vec>(G.data(), G.size())),
+                      1e-6)
+                << approxName(a) << (p ? " with prev" : "");
+        }
+    }
+}
+
+TEST(Sgplvm, LearnsASharedLatentThatPredictsVisualFromAudio) {
+    const Synthetic train = makeSynthetic(8, 50, 3), test = makeSynthetic(3, 50, 4);
+    SgplvmConfig cfg;
+    cfg.latentDim = 4;
+    cfg.approx = Approx::Fitc;
+    cfg.numInducing = 40;
+    cfg.dynamicsInducing = 30;
+    cfg.mlpHidden = 15;
+    cfg.past = 2;
+    cfg.future = 1;
+    cfg.maxIterations = 150;
+    int iterations = 0;
+    double firstObjective = 0.0, lastObjective = 0.0;
+    const SgplvmModel m = trainSgplvm(train.audio, train.visual, cfg, [&](const IterationInfo& it) {
+        if (iterations++ == 0) firstObjective = it.objective;
+        lastObjective = it.objective;
+        EXPECT_GE(it.elapsedSeconds, 0.0);
+    });
+    EXPECT_GT(iterations, 20);
+    EXPECT_LT(lastObjective, firstObjective);
+    const SgplvmInference inf = SgplvmInference::fromModel(m, 150);
+
+    Eigen::RowVectorXd trainMean = Eigen::RowVectorXd::Zero(4);
+    int n = 0;
+    for (const auto& z : train.visual) trainMean += z.cast<double>().colwise().sum(), n += static_cast<int>(z.rows());
+    trainMean /= n;
+    double errA = 0, errB = 0, errMean = 0, gain = 0;
+    for (size_t s = 0; s < test.audio.size(); ++s) {
+        const Mat Y = test.audio[s].cast<double>(), Zt = test.visual[s].cast<double>();
+        const Mat W = contextWindows(Y, cfg.past, cfg.future);
+        Mat XA(Y.rows(), cfg.latentDim), ZA(Y.rows(), 4), ZB(Y.rows(), 4);
+        for (Eigen::Index t = 0; t < Y.rows(); ++t) {
+            inf.encode(W.row(t), XA.row(t));
+            inf.predictVisual(XA.row(t), ZA.row(t));
+        }
+        Mat XB = inf.viterbiInit(Y);
+        LatentRefiner refiner(inf, static_cast<int>(Y.rows()));
+        const double before = inf.testLogDensity(XB, Y, nullptr, nullptr);
+        const double after = refiner.refine(Y, XB, 20);
+        EXPECT_GE(after, before);
+        EXPECT_NEAR(after, inf.testLogDensity(XB, Y, nullptr, nullptr), 1e-9 * std::abs(after));
+        gain += after - before;
+        for (Eigen::Index t = 0; t < Y.rows(); ++t) inf.predictVisual(XB.row(t), ZB.row(t));
+        errA += rms(ZA, Zt);
+        errB += rms(ZB, Zt);
+        errMean += rms(Zt.rowwise() - trainMean, Mat::Zero(Zt.rows(), 4));
+    }
+    EXPECT_GT(gain, 0.0);
+    RecordProperty("rms_sgplvm_a", std::to_string(errA / 3));
+    RecordProperty("rms_sgplvm_b", std::to_string(errB / 3));
+    RecordProperty("rms_mean", std::to_string(errMean / 3));
+    EXPECT_LT(errA, 0.15 * errMean) << "A " << errA / 3 << " mean " << errMean / 3;
+    EXPECT_LT(errB, 0.2 * errMean) << "B " << errB / 3 << " mean " << errMean / 3;
+}
+
+TEST(Sgplvm, TrainingIsReproducibleWithASeed) {
+    const Synthetic data = makeSynthetic(4, 20, 5);
+    SgplvmConfig cfg = smallConfig();
+    cfg.maxIterations = 15;
+    auto serialised = [&](const SgplvmConfig& c) {
+        const SgplvmModel m = trainSgplvm(data.audio, data.visual, c);
+        mp::io::Container out("test");
+        SgplvmInference::fromModel(m, 20).save(out);
+        return std::make_pair(m.X, out.serialize());
+    };
+    const auto a = serialised(cfg), b = serialised(cfg);
+    EXPECT_EQ((a.first - b.first).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(a.second, b.second);
+    SgplvmConfig other = cfg;
+    other.seed = 2;
+    EXPECT_GT((serialised(other).first - a.first).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Sgplvm, InferenceModelSurvivesSaveAndLoad) {
+    const Synthetic data = makeSynthetic(4, 20, 6);
+    SgplvmConfig cfg = smallConfig();
+    cfg.maxIterations = 10;
+    const SgplvmModel m = trainSgplvm(data.audio, data.visual, cfg);
+    const SgplvmInference inf = SgplvmInference::fromModel(m, 15);
+    mp::io::Container c("model");
+    inf.save(c, "gp/");
+    const std::vector<uint8_t> bytes = c.serialize();
+    const SgplvmInference back = SgplvmInference::load(mp::io::Container::parse(bytes.data(), bytes.size()), "gp/");
+    EXPECT_EQ(back.latentDim(), 2);
+    EXPECT_EQ(back.windowFrames(), 3);
+    EXPECT_TRUE(back.hasDynamics());
+    const Mat Y = data.audio[0].cast<double>();
+    const Mat W = contextWindows(Y, 1, 1);
+    Eigen::RowVectorXd x1(2), x2(2), z1(4), z2(4);
+    inf.encode(W.row(4), x1);
+    back.encode(W.row(4), x2);
+    EXPECT_LT((x1 - x2).cwiseAbs().maxCoeff(), 1e-4);
+    const double v1 = inf.predictVisual(x1, z1, true), v2 = back.predictVisual(x1, z2, true);
+    EXPECT_LT((z1 - z2).cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_NEAR(v1, v2, 1e-3 * v1);
+    const Mat X = inf.viterbiInit(Y);
+    EXPECT_NEAR(inf.testLogDensity(X, Y, nullptr, nullptr), back.testLogDensity(X, Y, nullptr, nullptr),
+                1e-3 * std::abs(inf.testLogDensity(X, Y, nullptr, nullptr)));
+    c.putInts("gp/shape", {1, 2, 1});  // window no longer matches the MLP
+    EXPECT_THROW(SgplvmInference::load(c, "gp/"), mp::io::FormatError);
+}
+
+TEST(Sgplvm, BadTrainingInputIsRejected) {
+    const Synthetic data = makeSynthetic(2, 10, 7);
+    SgplvmConfig cfg = smallConfig();
+    std::vector<Eigen::MatrixXf> shortVisual = data.visual;
+    shortVisual[1] = shortVisual[1].topRows(9);
+    EXPECT_THROW(trainSgplvm(data.audio, shortVisual, cfg), std::invalid_argument);
+    EXPECT_THROW(trainSgplvm(data.audio, {data.visual[0]}, cfg), std::invalid_argument);
+    std::vector<Eigen::MatrixXf> nan = data.audio;
+    nan[0](2, 1) = std::nanf("");
+    EXPECT_THROW(trainSgplvm(nan, data.visual, cfg), std::invalid_argument);
+    cfg.latentDim = 0;
+    EXPECT_THROW(trainSgplvm(data.audio, data.visual, cfg), std::invalid_argument);
+}
