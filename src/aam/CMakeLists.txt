@@ -8,4 +8,6 @@ target_sources(mp_core PRIVATE
   quantise.cpp
   model.cpp
   trainer.cpp
+  fit.cpp
+  params_csv.cpp
 )

@@ -1,5 +1,6 @@
 #include "aam/image.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -53,6 +54,20 @@ Image decodeImage(const uint8_t* data, size_t size) {
     std::copy(px, px + img.rgb.size(), img.rgb.begin());
     stbi_image_free(px);
     return img;
+}
+
+Image tile(const std::vector<Image>& images, int columns) {
+    if (images.empty() || columns <= 0) throw std::invalid_argument("tile: no images or no columns");
+    const int w = images[0].width, h = images[0].height;
+    const int cols = std::min<int>(columns, int(images.size()));
+    const int rows = (int(images.size()) + cols - 1) / cols;
+    Image out(w * cols, h * rows);
+    for (size_t i = 0; i < images.size(); ++i) {
+        requireSize(images[i], w, h, "tile: image " + std::to_string(i));
+        const int ox = int(i % cols) * w, oy = int(i / cols) * h;
+        for (int y = 0; y < h; ++y) std::copy_n(images[i].pixel(0, y), 3 * w, out.pixel(ox, oy + y));
+    }
+    return out;
 }
 
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {

@@ -24,6 +24,10 @@ void requireSize(const Image& img, int w, int h, const std::string& what);
 std::vector<uint8_t> encodePng(const Image& img);
 Image decodeImage(const uint8_t* data, size_t size);
 
+// Images laid out in a grid, row by row, `columns` wide (all the size of the first;
+// a last partial row is padded black)..
+Image tile(const std::vector<Image>& images, int columns);
+
 // Peak signal-to-noise ratio (dB, peak 255) of b against a over the pixels where
 // mask != 0 (all pixels when mask is empty). Throws for mismatched sizes or an empty mask.
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});
