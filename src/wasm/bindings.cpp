@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "audio/mfcc.hpp"
 #include "io/container.hpp"
 
 namespace {
@@ -48,6 +49,12 @@ void copyFromJs(const val& array, const char* type, const char* what, std::vecto
     val(emscripten::typed_memory_view(out.size(), out.data())).call<void>("set", array);
 }
 
+// A JS-owned copy of `n` values at `p` (a view alone would be detached when
+// WASM memory grows).
+val float32ArrayCopy(const float* p, size_t n) {
+    return val::global("Float32Array").new_(val(emscripten::typed_memory_view(n, p)));
+}
+
 // { meta: {key: value}, arrays: [{name, dtype, shape}] } of a container's bytes.
 val inspectContainer(const val& bytes) {
     return rethrowAsJsError([&] {
@@ -73,8 +80,68 @@ val inspectContainer(const val& bytes) {
     });
 }
 
+// { data: Float32Array (frames x dim, row-major), frames, dim } of a whole
+// mono buffer; `preset` is an MfccConfig preset name ("kaldi" or "model").
+val computeMfcc(const val& pcm, double sampleRate, const std::string& preset) {
+    return rethrowAsJsError([&] {
+        std::vector<float> samples;
+        copyFromJs(pcm, "Float32Array", "computeMfcc: pcm", samples);
+        const mp::io::MatrixRF m =
+            mp::audio::computeMfcc(samples.data(), samples.size(), sampleRate, mp::audio::MfccConfig::preset(preset));
+        val result = val::object();
+        result.set("data", float32ArrayCopy(m.data(), size_t(m.size())));
+        result.set("frames", double(m.rows()));
+        result.set("dim", double(m.cols()));
+        return result;
+    });
+}
+
+// Streaming MFCC: push() chunks of any size, get the vectors they complete
+// (dim floats each, concatenated); finish() flushes the rest. The vectors are
+// identical whatever the chunking.
+class MfccStream {
+public:
+    MfccStream(const std::string& preset, double sampleRate)
+        : extractor_(rethrowAsJsError([&] {
+              return mp::audio::MfccExtractor(mp::audio::MfccConfig::preset(preset), sampleRate);
+          })) {}
+
+    val push(const val& pcm) {
+        return rethrowAsJsError([&] {
+            copyFromJs(pcm, "Float32Array", "MfccStream.push: pcm", input_);
+            output_.clear();
+            extractor_.push(input_.data(), input_.size(), output_);
+            return float32ArrayCopy(output_.data(), output_.size());
+        });
+    }
+
+    val finish() {
+        return rethrowAsJsError([&] {
+            output_.clear();
+            extractor_.finish(output_);
+            return float32ArrayCopy(output_.data(), output_.size());
+        });
+    }
+
+    int dim() const { return extractor_.dim(); }
+    double framesEmitted() const { return double(extractor_.framesEmitted()); }
+    double framePeriodSeconds() const { return extractor_.config().vectorPeriodSeconds(); }
+
+private:
+    mp::audio::MfccExtractor extractor_;
+    std::vector<float> input_, output_;  // reused so a push allocates nothing once warm
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(mouthpiece) {
     emscripten::function("inspectContainer", &inspectContainer);
+    emscripten::function("computeMfcc", &computeMfcc);
+    emscripten::class_<MfccStream>("MfccStream")
+        .constructor<std::string, double>()
+        .function("push", &MfccStream::push)
+        .function("finish", &MfccStream::finish)
+        .property("dim", &MfccStream::dim)
+        .property("framesEmitted", &MfccStream::framesEmitted)
+        .property("framePeriodSeconds", &MfccStream::framePeriodSeconds);
 }

@@ -83,16 +83,24 @@ export function readWav(file) {
   return fail('no data chunk');
 }
 
-// CSV with a header row -> { header, rows } (rows of numbers).
+// CSV with a header row -> { header, rows } (rows of the fields as text).
 export function readCsv(file) {
   const lines = readFileSync(file, 'utf8').split('\n').filter((l) => l.trim() !== '');
-  return { header: lines[0].split(','), rows: lines.slice(1).map((l) => l.split(',').map(Number)) };
+  return { header: lines[0].split(','), rows: lines.slice(1).map((l) => l.split(',')) };
 }
 
-// Largest |a[i] - b[i]| of two equally long arrays.
-export function maxAbsDiff(a, b) {
+// Half a unit in the last printed digit of a decimal number ("12.3457" ->
+// 5e-5, "1.5e-05" -> 5e-7): how far the printed text may be from the value.
+export function printRounding(text) {
+  const m = /^[-+]?\d*(?:\.(\d*))?(?:e([-+]?\d+))?$/i.exec(text.trim());
+  if (!m) throw new Error(`not a decimal number: '${text}'`);
+  return 0.5 * 10 ** (Number(m[2] ?? 0) - (m[1] ?? '').length);
+}
+
+// Largest |a[i] - b[i]| - slack[i] (slack defaults to 0) of equally long arrays.
+export function maxAbsDiff(a, b, slack = null) {
   if (a.length !== b.length) throw new Error(`length mismatch: ${a.length} vs ${b.length}`);
   let m = 0;
-  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
+  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]) - (slack ? slack[i] : 0));
   return m;
 }
