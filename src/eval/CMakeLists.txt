@@ -1,1 +1,14 @@
 # Sources of src/eval (added to mp_core or mp_native)
+target_sources(mp_core PRIVATE
+  audio_to_visual.cpp
+  baselines.cpp
+  features.cpp
+  gaussian.cpp
+  hmm.cpp
+  kmeans.cpp
+  metrics.cpp
+  model_selection.cpp
+  significance.cpp
+  trajectory.cpp
+  voice_puppetry.cpp
+)

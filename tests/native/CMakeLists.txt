@@ -4,6 +4,11 @@ include(GoogleTest)
 # One test binary; each module adds its test file here.
 add_executable(mp_tests
   test_container.cpp
+  test_eval_baselines.cpp
+  test_eval_hmm.cpp
+  test_eval_metrics.cpp
+  test_eval_trajectory.cpp
+  test_eval_voice_puppetry.cpp
   test_gp_sgplvm.cpp
   test_gp_predict.cpp
   test_gp_optimize.cpp

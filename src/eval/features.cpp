@@ -1,0 +1,46 @@
+#include "eval/features.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "eval/hmm.hpp"
+
+namespace mp::eval {
+
+Eigen::MatrixXd contextWindow(const Eigen::MatrixXd& frames, int before, int after) {
+    if (before < 0 || after < 0) throw std::invalid_argument("contextWindow: negative context");
+    const Eigen::Index n = frames.rows(), d = frames.cols();
+    const int width = before + 1 + after;
+    Eigen::MatrixXd out(n, d * width);
+    for (Eigen::Index t = 0; t < n; ++t)
+        for (int k = 0; k < width; ++k) {
+            const Eigen::Index src = std::clamp<Eigen::Index>(t - before + k, 0, n - 1);
+            out.block(t, k * d, 1, d) = frames.row(src);
+        }
+    return out;
+}
+
+Standardiser::Standardiser(const std::vector<Eigen::MatrixXd>& training) {
+    const Eigen::MatrixXd all = stackRows(training);
+    if (all.rows() == 0) throw std::invalid_argument("Standardiser: no training frames");
+    mean_ = all.colwise().mean();
+    scale_ = ((all.rowwise() - mean_).colwise().squaredNorm() / double(all.rows())).cwiseSqrt();
+    for (Eigen::Index j = 0; j < scale_.size(); ++j)
+        if (!(scale_[j] > 0)) scale_[j] = 1;
+}
+
+Eigen::MatrixXd Standardiser::apply(const Eigen::MatrixXd& x) const {
+    if (x.cols() != mean_.size()) throw std::invalid_argument("Standardiser: wrong feature width");
+    return (x.rowwise() - mean_).array().rowwise() / scale_.array();
+}
+
+Eigen::MatrixXd positionsAndVelocities(const Eigen::MatrixXd& visual) {
+    const Eigen::Index n = visual.rows(), v = visual.cols();
+    if (n < 2) return Eigen::MatrixXd(0, 2 * v);
+    Eigen::MatrixXd out(n - 1, 2 * v);
+    out.leftCols(v) = visual.bottomRows(n - 1);
+    out.rightCols(v) = visual.bottomRows(n - 1) - visual.topRows(n - 1);
+    return out;
+}
+
+}  // namespace mp::eval
