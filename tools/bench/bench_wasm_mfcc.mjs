@@ -34,11 +34,11 @@ function decodeClips(rate) {
   return { samples: all, clips: clips.length };
 }
 
-// Median CPU time of this process (user + system) per run of `run`, over
-// repetitions filling at least minSeconds. CPU rather than wall time, so that
-// other jobs on a shared machine do not count against the figure.
+// CPU time of this process (user + system) per run of `run`, best and median
+// over repetitions filling at least minSeconds. CPU rather than wall time, so
+// that other jobs on a shared machine count against the figure less.
 const cpuSeconds = () => { const u = process.cpuUsage(); return (u.user + u.system) / 1e6; };
-function medianSeconds(run) {
+function measure(run) {
   run();  // warm-up (allocation, JIT)
   const times = [];
   for (let total = 0; total < minSeconds || times.length < 3;) {
@@ -49,34 +49,39 @@ function medianSeconds(run) {
     total += dt;
   }
   times.sort((a, b) => a - b);
-  return times[times.length >> 1];
+  return { best: times[0], median: times[times.length >> 1] };
 }
 
 const core = await loadCore();
 const QUANTUM = 128;
-console.log('WASM MFCC throughput, x real time per CPU-second (median; higher is better)');
-console.log('preset  input     audio    offline   streaming(128-sample pushes)');
-for (const rate of [16000, 44100]) {
+let clipsUsed;
+const realTime = (audioSeconds, t) => `${(audioSeconds / t.best).toFixed(0).padStart(6)}x (${(audioSeconds / t.median).toFixed(0)}x)`;
+console.log('WASM MFCC throughput, x real time on one core (CPU time; best (median) of repeated runs)');
+console.log('  preset  input      audio   offline          streaming, 128-sample pushes');
+for (const rate of [44100, 16000]) {
   const { samples, clips } = decodeClips(rate);
+  clipsUsed = clips;
   const audioSeconds = samples.length / rate;
   for (const preset of ['kaldi', 'model']) {
-    const offline = medianSeconds(() => core.computeMfcc(samples, rate, preset));
-    const streaming = medianSeconds(() => {
+    const offline = measure(() => core.computeMfcc(samples, rate, preset));
+    const streaming = measure(() => {
       const stream = new core.MfccStream(preset, rate);
       for (let at = 0; at < samples.length; at += QUANTUM) stream.push(samples.subarray(at, at + QUANTUM));
       stream.finish();
       stream.delete();
     });
-    console.log(`${preset.padEnd(6)}  ${String(rate).padStart(5)} Hz  ${audioSeconds.toFixed(1).padStart(5)} s` +
-                `  ${(audioSeconds / offline).toFixed(0).padStart(6)}x  ${(audioSeconds / streaming).toFixed(0).padStart(6)}x` +
-                `  (${clips} GRID s1 clips)`);
+    console.log(`  ${preset.padEnd(6)}  ${String(rate).padStart(5)} Hz  ${audioSeconds.toFixed(1).padStart(5)} s` +
+                `  ${realTime(audioSeconds, offline).padEnd(15)}  ${realTime(audioSeconds, streaming)}`);
   }
 }
+console.log(`  (input: the first ${clipsUsed} GRID s1 clips, concatenated)`);
 
 const nativeBench = process.env.MOUTHPIECE_BENCH_MFCC ?? path.join(repoRoot, 'build', 'native', 'tools', 'bench', 'bench_mfcc');
 if (existsSync(nativeBench)) {
   console.log(`\nnative (${path.relative(repoRoot, nativeBench)}):`);
-  console.log(execFileSync(nativeBench, [], { encoding: 'utf8' }).trimEnd());
+  // The same speech: the first clip looped to about the same duration.
+  const firstClip = path.join(videoDir, readdirSync(videoDir).filter((f) => f.endsWith('.mpg')).sort()[0]);
+  console.log(execFileSync(nativeBench, [firstClip, String(3 * clipsUsed)], { encoding: 'utf8' }).trimEnd());
 } else {
   console.log(`\nnative: ${path.relative(repoRoot, nativeBench)} not built (tools/build.sh native), no native figure`);
 }
