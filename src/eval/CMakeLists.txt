@@ -2,6 +2,7 @@
 target_sources(mp_core PRIVATE
   audio_to_visual.cpp
   baselines.cpp
+  evaluate.cpp
   features.cpp
   gaussian.cpp
   hmm.cpp

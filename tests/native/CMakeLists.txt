@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(mp_tests
   test_container.cpp
   test_eval_baselines.cpp
+  test_eval_evaluate.cpp
   test_eval_hmm.cpp
   test_eval_metrics.cpp
   test_eval_trajectory.cpp
