@@ -21,6 +21,10 @@
 // Equal rates pass samples through unchanged (no filtering), so 16 kHz input
 // is analysed exactly as given.
 //
+// Memory: L x K float taps: 160 x 222 (142 kB) at 44.1 kHz, 1 x 242 at
+// 48 kHz; a rate sharing few factors with 16000 (e.g. 44101 Hz) needs up to
+// 16000 rows (about 14 MB).
+//
 // Streaming: output depends only on the input sequence, never on how it was
 // chunked (the dot products use one fixed summation order), so chunked input
 // gives bit-identical output. Memory is fixed at construction; push() and
