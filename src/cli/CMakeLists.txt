@@ -2,6 +2,8 @@ add_executable(mouthpiece
   main.cpp
   args.cpp
   cmd_info.cpp
+  cmd_landmarks.cpp
+  cmd_corpus.cpp
   cmd_mfcc.cpp
 )
 target_link_libraries(mouthpiece PRIVATE mp_native)

@@ -17,6 +17,8 @@ struct Command {
 
 const Command kCommands[] = {
     {"info", "print the metadata and arrays of a model, AAM or corpus file", mp::cli::cmdInfo},
+    {"landmarks", "track 68 facial landmarks in a video and write them as CSV", mp::cli::cmdLandmarks},
+    {"corpus", "build a training corpus (landmarks + MFCC per clip) from videos", mp::cli::cmdCorpus},
     {"mfcc", "compute MFCC features of an audio or video file (CSV)", mp::cli::cmdMfcc},
 };
 

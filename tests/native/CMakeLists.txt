@@ -4,6 +4,8 @@ include(GoogleTest)
 # One test binary; each module adds its test file here.
 add_executable(mp_tests
   test_container.cpp
+  test_corpus.cpp
+  test_face.cpp
   test_eval_baselines.cpp
   test_eval_evaluate.cpp
   test_eval_hmm.cpp

@@ -1,0 +1,60 @@
+#pragma once
+// 68-point facial landmarks per video frame with dlib: the HOG frontal face
+// detector finds the face box, the iBUG 300-W shape predictor places the
+// points inside it.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mp::face {
+
+// $MOUTHPIECE_DLIB_MODEL, else Debian's libdlib-data model.
+std::string dlibModelPath();
+
+enum class FrameStatus : uint8_t {
+    Detected,   // the detector found the face in this frame
+    ReusedBox,  // no detection; the shape predictor ran in a neighbouring frame's box
+    NoFace,     // no detection and no detected neighbour close enough: no landmarks
+};
+
+struct LandmarkTrack {
+    Eigen::MatrixXf points;           // [T, 136] pixels, x0, y0, ..., x67, y67; NaN rows for NoFace
+    std::vector<FrameStatus> status;  // [T]
+    std::vector<std::string> notes;   // e.g. "frame 17: no detection, reused box of frame 16"
+    int width = 0, height = 0;
+    double fps = 0;
+
+    long frames() const { return long(status.size()); }
+    long count(FrameStatus s) const;
+};
+
+struct TrackerOptions {
+    // A frame without a detection borrows the box of the nearest detected
+    // frame at most this many frames away (the earlier one when both exist).
+    int maxBoxReuse = 3;
+    // Look for the face first in a window around the previous frame's box,
+    // the whole frame only when that fails: the detector's cost grows with
+    // the area it scans, and a speaker's head moves little between frames.
+    bool searchNearPrevious = true;
+};
+
+// Not thread-safe: use one tracker per thread. The ~100 MB shape predictor
+// is loaded once per process and shared read-only between trackers.
+class FaceTracker {
+public:
+    explicit FaceTracker(TrackerOptions options = {}, const std::string& modelPath = dlibModelPath());
+    ~FaceTracker();
+    FaceTracker(FaceTracker&&) noexcept;
+
+    // Decodes and tracks the whole video. Throws std::runtime_error for an
+    // unreadable video; a video without a face gives NoFace frames, not an error.
+    LandmarkTrack track(const std::string& videoPath);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mp::face
