@@ -59,9 +59,9 @@ std::vector<Triangle> delaunay(const Shape& points, float minAreaFraction) {
                                             " coincide");
     // A super-triangle far outside the points; its corners are indices n..n+2.
     const double span = std::max(maxX - minX, maxY - minY) + 1, mx = (minX + maxX) / 2, my = (minY + maxY) / 2;
-    p.push_back({mx - 20 * span, my - span});
-    p.push_back({mx + 20 * span, my - span});
-    p.push_back({mx, my + 20 * span});
+    p.push_back({mx - 1000 * span, my - span});
+    p.push_back({mx + 1000 * span, my - span});
+    p.push_back({mx, my + 1000 * span});
     std::vector<Tri> tris{makeTri(p, n, n + 1, n + 2)};
 
     for (int i = 0; i < n; ++i) {

@@ -5,6 +5,9 @@ add_executable(mouthpiece
   cmd_landmarks.cpp
   cmd_corpus.cpp
   cmd_mfcc.cpp
+  cmd_aam.cpp
+  cmd_render.cpp
+  video_writer.cpp
 )
 target_link_libraries(mouthpiece PRIVATE mp_native)
 target_compile_options(mouthpiece PRIVATE -Wall -Wextra)

@@ -7,5 +7,7 @@ int cmdInfo(int argc, char** argv);
 int cmdLandmarks(int argc, char** argv);
 int cmdCorpus(int argc, char** argv);
 int cmdMfcc(int argc, char** argv);
+int cmdAam(int argc, char** argv);
+int cmdRender(int argc, char** argv);
 
 }  // namespace mp::cli

@@ -20,6 +20,8 @@ const Command kCommands[] = {
     {"landmarks", "track 68 facial landmarks in a video and write them as CSV", mp::cli::cmdLandmarks},
     {"corpus", "build a training corpus (landmarks + MFCC per clip) from videos", mp::cli::cmdCorpus},
     {"mfcc", "compute MFCC features of an audio or video file (CSV)", mp::cli::cmdMfcc},
+    {"aam", "Active Appearance Model: train, fit, project a corpus, evaluate", mp::cli::cmdAam},
+    {"render", "render AAM parameters as video (H.264, audio muxed in)", mp::cli::cmdRender},
 };
 
 void printUsage(FILE* f) {

@@ -1,0 +1,216 @@
+#include "aam/corpus_aam.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+
+#include "common/parallel.hpp"
+#include "common/progress.hpp"
+#include "face/video.hpp"
+
+namespace mp::aam {
+
+std::vector<Image> readVideoFrames(const std::string& path) {
+    face::VideoReader reader(path);
+    std::vector<Image> frames;
+    face::RgbFrame f;
+    while (reader.next(f)) {
+        Image im;
+        im.width = f.width;
+        im.height = f.height;
+        im.rgb = std::move(f.rgb);
+        frames.push_back(std::move(im));
+    }
+    return frames;
+}
+
+namespace {
+
+const io::CorpusClip& clipOf(const io::Corpus& corpus, const std::string& id) {
+    const io::CorpusClip* c = corpus.find(id);
+    if (!c) throw std::invalid_argument("clip '" + id + "' is not in the corpus");
+    return *c;
+}
+
+Shape landmarksAt(const io::CorpusClip& clip, Eigen::Index t) { return clip.landmarks.row(t).transpose(); }
+
+bool detectedAt(const io::CorpusClip& clip, Eigen::Index t) {
+    return clip.detected[t] && clip.usable[t] && clip.landmarks.row(t).allFinite();
+}
+
+// The frames of a clip, checked against the landmark track it must match.
+std::vector<Image> clipFrames(const io::CorpusClip& clip, int width, int height) {
+    std::vector<Image> frames = readVideoFrames(clip.source);
+    if (Eigen::Index(frames.size()) < clip.frames())
+        throw std::runtime_error("clip '" + clip.id + "': video has " + std::to_string(frames.size()) +
+                                 " frames, the corpus " + std::to_string(clip.frames()));
+    if (!frames.empty()) requireSize(frames[0], width, height, "clip '" + clip.id + "' video frame");
+    return frames;
+}
+
+}  // namespace
+
+AamModel trainFromCorpus(const io::Corpus& corpus, const std::vector<std::string>& clipIds,
+                         const CorpusTrainOptions& options) {
+    if (clipIds.empty()) throw std::invalid_argument("no training clips");
+    std::vector<const io::CorpusClip*> clips;
+    for (const auto& id : clipIds) clips.push_back(&clipOf(corpus, id));
+
+    // Stage 1 needs landmarks only.
+    std::vector<Shape> shapes;
+    std::vector<std::pair<size_t, Eigen::Index>> where;  // (clip, frame) of each shape
+    for (size_t c = 0; c < clips.size(); ++c)
+        for (Eigen::Index t = 0; t < clips[c]->frames(); ++t)
+            if (detectedAt(*clips[c], t)) {
+                shapes.push_back(landmarksAt(*clips[c], t));
+                where.emplace_back(c, t);
+            }
+    if (shapes.size() < 3) throw std::invalid_argument("the training clips have fewer than 3 detected frames");
+    const AamTrainer trainer(shapes, corpus.videoWidth, corpus.videoHeight, options.aam);
+
+    // Stage 2: textures of every k-th detected frame, decoded clip by clip.
+    const size_t stride = std::max<size_t>(1, shapes.size() / size_t(std::max(options.textureFrames, 3)));
+    std::vector<std::vector<Eigen::Index>> picked(clips.size());
+    std::vector<Shape> pickedShapes;
+    for (size_t i = 0; i < shapes.size(); i += stride) picked[where[i].first].push_back(where[i].second);
+    std::vector<size_t> firstRow(clips.size() + 1, 0);
+    for (size_t c = 0; c < clips.size(); ++c) firstRow[c + 1] = firstRow[c] + picked[c].size();
+    for (size_t c = 0; c < clips.size(); ++c)
+        for (Eigen::Index t : picked[c]) pickedShapes.push_back(landmarksAt(*clips[c], t));
+
+    const size_t bgStride = std::max<size_t>(1, clips.size() / size_t(std::max(options.backgroundFrames, 1)));
+    Eigen::MatrixXf textures(firstRow.back(), trainer.warp().textureSize());
+    std::vector<Image> backgrounds((clips.size() + bgStride - 1) / bgStride);
+    Progress progress("aam train: textures", clips.size());
+    parallelFor(clips.size(), [&](size_t c) {
+        const std::vector<Image> frames = clipFrames(*clips[c], corpus.videoWidth, corpus.videoHeight);
+        Eigen::VectorXf g(textures.cols());
+        for (size_t k = 0; k < picked[c].size(); ++k) {
+            trainer.warp().sample(frames[picked[c][k]], landmarksAt(*clips[c], picked[c][k]), g.data());
+            textures.row(firstRow[c] + k) = g.transpose();  // rows are disjoint per clip
+        }
+        if (c % bgStride == 0) backgrounds[c / bgStride] = frames[frames.size() / 2];
+        progress.advance();
+    });
+    progress.finish();
+    return trainer.build(textures, pickedShapes, medianImage(backgrounds));
+}
+
+ParamSource parseParamSource(const std::string& name) {
+    if (name == "project") return ParamSource::Projection;
+    if (name == "fit") return ParamSource::Fit;
+    throw std::invalid_argument("parameter source must be 'project' or 'fit', got '" + name + "'");
+}
+
+Eigen::MatrixXf clipParams(const AamModel& model, const io::CorpusClip& clip, const std::vector<Image>& frames,
+                           ParamSource source, const AamFitter* fitter) {
+    if (source == ParamSource::Fit && !fitter) throw std::invalid_argument("clipParams: fitting needs a fitter");
+    Eigen::MatrixXf out = Eigen::MatrixXf::Constant(clip.frames(), model.paramCount(),
+                                                    std::numeric_limits<float>::quiet_NaN());
+    for (Eigen::Index t = 0; t < clip.frames() && t < Eigen::Index(frames.size()); ++t) {
+        if (!clip.usable[t] || !clip.landmarks.row(t).allFinite()) continue;
+        const Shape lm = landmarksAt(clip, t);
+        out.row(t) = (source == ParamSource::Fit ? fitter->fit(frames[t], lm).frame.params
+                                                 : model.project(lm, frames[t]).params)
+                         .transpose();
+    }
+    return out;
+}
+
+namespace {
+
+// Sums from which one method's TrackingFigures are made.
+struct Tally {
+    long frames = 0, accelTerms = 0;
+    double sqLandmark = 0, psnrSum = 0, worst = std::numeric_limits<double>::infinity(), sqAccel = 0, residual = 0;
+
+    void add(const Tally& o) {
+        frames += o.frames, accelTerms += o.accelTerms;
+        sqLandmark += o.sqLandmark, psnrSum += o.psnrSum, sqAccel += o.sqAccel, residual += o.residual;
+        worst = std::min(worst, o.worst);
+    }
+    TrackingFigures figures(int points) const {
+        TrackingFigures f;
+        f.frames = frames;
+        if (!frames) return f;
+        f.landmarkRmse = std::sqrt(sqLandmark / (double(frames) * points));
+        f.meanPsnr = psnrSum / double(frames);
+        f.worstPsnr = worst;
+        f.jitter = accelTerms ? std::sqrt(sqAccel / double(accelTerms)) : 0;
+        f.textureResidual = residual / double(frames);
+        return f;
+    }
+};
+
+// Squared second differences of the landmark tracks over runs of three consecutive frames.
+void addJitter(const std::vector<Shape>& track, const std::vector<bool>& valid, Tally& t) {
+    for (size_t i = 2; i < track.size(); ++i) {
+        if (!valid[i] || !valid[i - 1] || !valid[i - 2]) continue;
+        t.sqAccel += (track[i] - 2 * track[i - 1] + track[i - 2]).squaredNorm();
+        t.accelTerms += long(track[i].size() / 2);
+    }
+}
+
+void scoreFrame(const AamModel& model, const AamFitter& fitter, const Image& frame, const Shape& dlib,
+                FrameParams f, Tally& tally, Shape& reconstructed) {
+    reconstructed = model.framedShape(f);
+    tally.sqLandmark += (reconstructed - dlib).squaredNorm();
+    Image drawn = frame;
+    std::vector<uint8_t> coverage;
+    model.renderOver(f, drawn, &coverage);
+    const double p = psnr(frame, drawn, coverage);
+    tally.psnrSum += p;
+    tally.worst = std::min(tally.worst, p);
+    tally.residual += fitter.residual(frame, f);
+    ++tally.frames;
+}
+
+}  // namespace
+
+EvalFigures evaluateOnCorpus(const AamModel& model, const io::Corpus& corpus, const std::vector<std::string>& clipIds,
+                             bool withFit) {
+    if (clipIds.empty()) throw std::invalid_argument("no evaluation clips");
+    if (corpus.videoWidth != model.frameWidth() || corpus.videoHeight != model.frameHeight())
+        throw std::invalid_argument("the corpus video is " + std::to_string(corpus.videoWidth) + "x" +
+                                    std::to_string(corpus.videoHeight) + ", the AAM was trained on " +
+                                    std::to_string(model.frameWidth()) + "x" + std::to_string(model.frameHeight()));
+    std::vector<const io::CorpusClip*> clips;
+    for (const auto& id : clipIds) clips.push_back(&clipOf(corpus, id));
+    const AamFitter fitter(model);
+    Tally proj, fit, dlib;
+    std::mutex mu;
+    Progress progress("aam eval", clips.size());
+    parallelFor(clips.size(), [&](size_t c) {
+        const io::CorpusClip& clip = *clips[c];
+        const std::vector<Image> frames = clipFrames(clip, corpus.videoWidth, corpus.videoHeight);
+        Tally p, f, d;
+        const size_t T = size_t(clip.frames());
+        std::vector<Shape> dlibTrack(T), projTrack(T), fitTrack(T);
+        std::vector<bool> valid(T, false);
+        for (size_t t = 0; t < T; ++t) {
+            if (!detectedAt(clip, Eigen::Index(t))) continue;
+            valid[t] = true;
+            dlibTrack[t] = landmarksAt(clip, Eigen::Index(t));
+            const FrameParams start = model.project(dlibTrack[t], frames[t]);
+            scoreFrame(model, fitter, frames[t], dlibTrack[t], start, p, projTrack[t]);
+            if (withFit) scoreFrame(model, fitter, frames[t], dlibTrack[t], fitter.fit(frames[t], start).frame, f, fitTrack[t]);
+        }
+        addJitter(dlibTrack, valid, d);
+        addJitter(projTrack, valid, p);
+        if (withFit) addJitter(fitTrack, valid, f);
+        std::lock_guard<std::mutex> lock(mu);
+        proj.add(p), fit.add(f), dlib.add(d);
+        progress.advance();
+    });
+    progress.finish();
+    EvalFigures out;
+    out.withFit = withFit;
+    out.projection = proj.figures(model.pointCount());
+    out.fit = fit.figures(model.pointCount());
+    out.dlibJitter = dlib.accelTerms ? std::sqrt(dlib.sqAccel / double(dlib.accelTerms)) : 0;
+    return out;
+}
+
+}  // namespace mp::aam

@@ -1,0 +1,57 @@
+#pragma once
+// The AAM over a whole corpus (native: decodes each clip's source video):
+// training from chosen clips, parameters for every frame of a clip, and the
+// held-out evaluation figures.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "aam/fit.hpp"
+#include "aam/trainer.hpp"
+#include "io/corpus.hpp"
+
+namespace mp::aam {
+
+// Every frame of a video; throws std::runtime_error naming the video if it cannot be read.
+std::vector<Image> readVideoFrames(const std::string& path);
+
+struct CorpusTrainOptions {
+    TrainingOptions aam;
+    int textureFrames = 3000;   // frames whose texture enters the texture and combined PCA
+    int backgroundFrames = 100; // frames (one per clip, spread over the clips) for the median background
+};
+
+// Trains on the frames of `clipIds` whose landmarks come from a real detection
+// (interpolated ones are left out). Uses all cores; reports progress on stderr.
+// Throws std::invalid_argument for an unknown clip id or no usable frame.
+AamModel trainFromCorpus(const io::Corpus& corpus, const std::vector<std::string>& clipIds,
+                         const CorpusTrainOptions& options);
+
+enum class ParamSource { Projection, Fit };
+ParamSource parseParamSource(const std::string& name);  // "project" or "fit"
+
+// AAM parameters of every frame of a clip ([T, P], NaN rows where the clip has no
+// usable landmarks); `fitter` is needed for ParamSource::Fit.
+Eigen::MatrixXf clipParams(const AamModel& model, const io::CorpusClip& clip, const std::vector<Image>& frames,
+                           ParamSource source, const AamFitter* fitter);
+
+// One way of getting parameters, judged on held-out frames against dlib and the video.
+struct TrackingFigures {
+    long frames = 0;
+    double landmarkRmse = 0;   // px, reconstructed landmarks vs dlib's, RMS over points and frames
+    double meanPsnr = 0;       // dB, face region of the reconstruction vs the real frame, mean over frames
+    double worstPsnr = 0;      // dB, lowest frame
+    double jitter = 0;         // px, RMS second difference of landmarks over consecutive frames
+    double textureResidual = 0;  // mean squared normalised texture residual (0..255 units)
+};
+
+struct EvalFigures {
+    TrackingFigures projection, fit;
+    double dlibJitter = 0;  // the same jitter measure on dlib's own landmarks
+    bool withFit = false;
+};
+
+EvalFigures evaluateOnCorpus(const AamModel& model, const io::Corpus& corpus, const std::vector<std::string>& clipIds,
+                             bool withFit);
+
+}  // namespace mp::aam
