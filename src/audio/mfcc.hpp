@@ -20,8 +20,8 @@
 // floor(D / 40 ms) vectors: 75 for 3.00 s of audio. (The MP2 tracks of the
 // GRID .mpg files decode to 2.978 s, 114 frames of 1152 samples, so they give
 // 74 for the 75 video frames; pad the audio to the video's length to get 75.)
-// The model preset has no
-// deltas: they would need future blocks, and temporal context is the model's job.
+// The model preset has no deltas: they would need future blocks, and temporal
+// context is the model's job.
 //
 // Deltas (deltaOrder 1 or 2) follow Kaldi's add-deltas (regression over
 // +-deltaWindow frames, edge frames replicated); they delay each vector by
