@@ -1,10 +1,12 @@
 #!/usr/bin/env node
 // WASM MFCC throughput, as multiples of real time on one core, for both
 // presets from 16 kHz and 44.1 kHz input: offline (one call per buffer) and
-// streaming in 128-sample pushes (the AudioWorklet quantum). Input: the first
-// CLIPS GRID s1 clips, decoded by ffmpeg. Afterwards runs the native
-// benchmark build/native/tools/bench/bench_mfcc, if built, for comparison.
+// streaming in 128-sample pushes (the AudioWorklet quantum), plus the binding's
+// own cost per push. Input: the first N GRID s1 clips (--clips, default 10),
+// decoded by ffmpeg. Then runs the native benchmark on the same speech, for
+// comparison, if built (build/native/tools/bench/bench_mfcc or $MOUTHPIECE_BENCH_MFCC).
 // Usage: node tools/bench/bench_wasm_mfcc.mjs [--clips N] [--seconds S]
+//   S: CPU seconds of repetitions per figure (default 2)
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync } from 'node:fs';
 import path from 'node:path';
@@ -75,6 +77,15 @@ for (const rate of [44100, 16000]) {
   }
 }
 console.log(`  (input: the first ${clipsUsed} GRID s1 clips, concatenated)`);
+
+// What a push costs beyond the analysis itself: copying in, the call, the result array.
+const PUSHES = 100000;
+const stream = new core.MfccStream('kaldi', 16000);
+const empty = new Float32Array(0);
+const overhead = measure(() => { for (let i = 0; i < PUSHES; i++) stream.push(empty); });
+stream.delete();
+console.log(`binding overhead per MfccStream.push (empty chunk): ${(overhead.best / PUSHES * 1e6).toFixed(2)} us` +
+            ` (median ${(overhead.median / PUSHES * 1e6).toFixed(2)} us)`);
 
 const nativeBench = process.env.MOUTHPIECE_BENCH_MFCC ?? path.join(repoRoot, 'build', 'native', 'tools', 'bench', 'bench_mfcc');
 if (existsSync(nativeBench)) {
