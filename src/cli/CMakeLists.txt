@@ -2,6 +2,9 @@ add_executable(mouthpiece
   main.cpp
   args.cpp
   cmd_info.cpp
+  cmd_train.cpp
+  cmd_synth.cpp
+  clip_list.cpp
   cmd_landmarks.cpp
   cmd_corpus.cpp
   cmd_mfcc.cpp

@@ -4,6 +4,8 @@
 namespace mp::cli {
 
 int cmdInfo(int argc, char** argv);
+int cmdTrain(int argc, char** argv);
+int cmdSynth(int argc, char** argv);
 int cmdLandmarks(int argc, char** argv);
 int cmdCorpus(int argc, char** argv);
 int cmdMfcc(int argc, char** argv);

@@ -16,6 +16,8 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"train", "corpus -> shared GP-LVM model file (.mpm)", mp::cli::cmdTrain},
+    {"synth", "speech -> AAM parameters and landmarks with a trained model", mp::cli::cmdSynth},
     {"info", "print the metadata and arrays of a model, AAM or corpus file", mp::cli::cmdInfo},
     {"landmarks", "track 68 facial landmarks in a video and write them as CSV", mp::cli::cmdLandmarks},
     {"corpus", "build a training corpus (landmarks + MFCC per clip) from videos", mp::cli::cmdCorpus},

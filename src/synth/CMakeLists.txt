@@ -1,1 +1,6 @@
-# Sources of src/synth (added to mp_core or mp_native)
+target_sources(mp_core PRIVATE
+  model.cpp
+  front_end.cpp
+  synthesizer.cpp
+  train.cpp
+)
