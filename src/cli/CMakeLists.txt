@@ -11,6 +11,7 @@ add_executable(mouthpiece
   cmd_aam.cpp
   cmd_render.cpp
   video_writer.cpp
+  render_video.cpp
 )
 target_link_libraries(mouthpiece PRIVATE mp_native)
 target_compile_options(mouthpiece PRIVATE -Wall -Wextra)

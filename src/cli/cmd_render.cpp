@@ -2,12 +2,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "aam/corpus_aam.hpp"
 #include "aam/params_csv.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "cli/video_writer.hpp"
-#include "common/progress.hpp"
+#include "cli/render_video.hpp"
 #include "io/atomic_file.hpp"
 
 namespace mp::cli {
@@ -29,30 +27,11 @@ int cmdRender(int argc, char** argv) {
     const aam::AamModel model = aam::AamModel::load(args.get("MODEL"));
     const auto text = io::readFile(args.get("PARAMS"));
     const Eigen::MatrixXf params = aam::parseParamsCsv(std::string(text.begin(), text.end()), args.get("PARAMS"));
-    if (params.cols() != model.paramCount())
-        throw std::runtime_error(args.get("PARAMS") + " has " + std::to_string(params.cols()) +
-                                 " parameters per frame, the AAM " + std::to_string(model.paramCount()));
-    std::vector<aam::Image> original;
-    if (args.has("side-by-side")) original = aam::readVideoFrames(args.get("side-by-side"));
-
-    const int width = model.frameWidth() * (original.empty() ? 1 : 2);
-    VideoWriter out(args.get("output"), width, model.frameHeight(), fps, args.has("audio") ? args.get("audio") : "");
-    Eigen::VectorXf c = Eigen::VectorXf::Zero(model.paramCount());
-    Progress progress("render", size_t(params.rows()));
-    for (Eigen::Index t = 0; t < params.rows(); ++t) {
-        if (params.row(t).allFinite()) c = params.row(t).transpose();
-        aam::Image face = model.render(c);
-        if (!original.empty()) {
-            // Past the end of the original, its last frame stays.
-            const aam::Image& left = original[std::min<size_t>(size_t(t), original.size() - 1)];
-            face = aam::tile({left, face}, 2);
-        }
-        out.write(face);
-        progress.advance();
-    }
-    progress.finish();
-    out.finish();
-    std::fprintf(stderr, "%ld frames -> %s\n", long(params.rows()), args.get("output").c_str());
+    RenderOptions opt;
+    opt.fps = fps;
+    if (args.has("audio")) opt.audioPath = args.get("audio");
+    if (args.has("side-by-side")) opt.sideBySidePath = args.get("side-by-side");
+    renderParamsVideo(model, params, args.get("output"), opt);
     return 0;
 }
 

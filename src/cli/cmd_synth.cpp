@@ -5,6 +5,7 @@
 #include "aam/params_csv.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/render_video.hpp"
 #include "io/atomic_file.hpp"
 #include "io/audio_file.hpp"
 #include "io/landmarks_csv.hpp"
@@ -47,6 +48,9 @@ int cmdSynth(int argc, char** argv) {
               "initialisation, refined under the GP likelihood and dynamics) -> AAM parameters -> landmarks.");
     args.positional("MODEL", "a model file (.mpm)");
     args.positional("IN", "audio: WAV/FLAC, or a video file's audio track");
+    args.option("output", "OUT.mp4", "render the synthesised face as H.264 video with the input's audio", std::nullopt,
+                'o');
+    args.option("side-by-side", "VIDEO", "with -o: put this video (e.g. IN itself) beside the synthesised face");
     args.option("params", "P.csv", "write the AAM parameters (frame,p0,p1,...)");
     args.option("landmarks", "LM.csv", "write the landmarks (frame,x0,y0,...,x67,y67) in video-frame pixels");
     args.option("init", "bc|hmm", "latent initialisation: back-constraint (SGPLVM A) or HMM/Viterbi (SGPLVM B)",
@@ -56,8 +60,8 @@ int cmdSynth(int argc, char** argv) {
                 "only); without it the whole recording is synthesised offline");
     args.option("iterations", "N", "refinement iterations under the GP likelihood and dynamics", "20");
     if (!args.parse(argc, argv)) return 0;
-    if (!args.has("params") && !args.has("landmarks"))
-        throw UsageError("nothing to write: give --params and/or --landmarks");
+    if (!args.has("output") && !args.has("params") && !args.has("landmarks"))
+        throw UsageError("nothing to write: give -o OUT.mp4, --params and/or --landmarks");
 
     const synth::Model model = synth::Model::load(args.get("MODEL"));
     const io::AudioData audio = io::readAudio(args.get("IN"));
@@ -79,6 +83,12 @@ int cmdSynth(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (args.has("params")) io::writeFileAtomic(args.get("params"), aam::formatParamsCsv(r.params));
     if (args.has("landmarks")) io::writeLandmarksCsv(args.get("landmarks"), r.landmarks);
+    if (args.has("output")) {
+        RenderOptions opt;
+        opt.audioPath = args.get("IN");
+        if (args.has("side-by-side")) opt.sideBySidePath = args.get("side-by-side");
+        renderParamsVideo(model.aam, r.params, args.get("output"), opt);
+    }
     std::fprintf(stderr, "%d frames (%.2f s of audio) in %.3f s; mean predictive variance %.4g\n", r.frames(),
                  r.frames() / synth::SynthResult::kFps, seconds, r.variance.mean());
     return 0;
