@@ -6,6 +6,10 @@
 
 namespace mp::eval {
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
 Gaussian Gaussian::fit(const Eigen::MatrixXd& samples, const Eigen::VectorXd& weights,
                        CovarianceType type, const Eigen::VectorXd& ridge) {
     if (weights.size() != samples.rows()) throw std::invalid_argument("Gaussian::fit: one weight per sample needed");
@@ -43,7 +47,7 @@ Gaussian::Gaussian(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covarianc
             throw std::invalid_argument("Gaussian: variances must be positive");
         logDet = covariance_.diagonal().array().log().sum();
     }
-    logNormaliser_ = -0.5 * (double(d) * std::log(2 * M_PI) + logDet);
+    logNormaliser_ = -0.5 * (double(d) * std::log(2 * kPi) + logDet);
 }
 
 Eigen::VectorXd Gaussian::logDensity(const Eigen::MatrixXd& x) const {

@@ -67,11 +67,13 @@ double rmsDeltaError(const Eigen::MatrixXd& predicted, const Eigen::MatrixXd& tr
 double pearson(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
     if (x.size() != y.size()) throw std::invalid_argument("pearson: signals differ in length");
     if (x.size() < 2) throw std::invalid_argument("pearson: needs at least 2 samples");
+    // Compared exactly: the rounding of a constant signal's mean would
+    // otherwise leave tiny deviations that correlate at random.
+    if (x.minCoeff() == x.maxCoeff() || y.minCoeff() == y.maxCoeff())
+        return std::numeric_limits<double>::quiet_NaN();
     const Eigen::VectorXd dx = x.array() - x.mean();
     const Eigen::VectorXd dy = y.array() - y.mean();
-    const double sxx = dx.squaredNorm(), syy = dy.squaredNorm();
-    if (sxx == 0 || syy == 0) return std::numeric_limits<double>::quiet_NaN();
-    return dx.dot(dy) / std::sqrt(sxx * syy);
+    return dx.dot(dy) / std::sqrt(dx.squaredNorm() * dy.squaredNorm());
 }
 
 double mouthLandmarkDistance(const Eigen::MatrixXd& predicted, const Eigen::MatrixXd& truth) {

@@ -50,6 +50,8 @@ TEST(EvalMetrics, PearsonAgainstHandComputation) {
     EXPECT_NEAR(pearson(x, y), 0.8, 1e-15);
     EXPECT_NEAR(pearson(x, -2 * x), -1.0, 1e-15);
     EXPECT_TRUE(std::isnan(pearson(x, Eigen::VectorXd::Constant(4, 3.0))));
+    // (0.1 + 0.1 + 0.1) / 3 is not exactly 0.1: constancy must be seen exactly.
+    EXPECT_TRUE(std::isnan(pearson(Eigen::Vector3d(1, 2, 4), Eigen::VectorXd::Constant(3, 0.1))));
     EXPECT_THROW(pearson(x, y.head(3)), std::invalid_argument);
 }
 
