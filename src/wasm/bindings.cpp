@@ -17,8 +17,8 @@ namespace {
 
 using emscripten::val;
 
-// Throwing a JS value unwinds the wasm stack without running C++ destructors,
-// so the message sits in static storage rather than in a local that would leak.
+// A JS exception is not bound to run the C++ destructors of the frames it
+// unwinds, so the message sits in static storage rather than in a local.
 EM_JS(void, throwJsError, (const char* message), { throw new Error(UTF8ToString(message)); });
 
 // Runs a call into the core and turns any C++ exception into a JS Error carrying
