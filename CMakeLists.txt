@@ -26,7 +26,12 @@ if(MOUTHPIECE_ASAN AND NOT EMSCRIPTEN)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(EMSCRIPTEN)
-  add_compile_options(-msimd128)
+  # C++ exceptions must be catchable so the bindings can turn them into JS
+  # Errors (Emscripten disables catching by default); native wasm exception
+  # handling costs nothing on the non-throwing path, and every object must use
+  # the same scheme.
+  add_compile_options(-msimd128 -fwasm-exceptions)
+  add_link_options(-fwasm-exceptions)
 endif()
 
 # mp_core: portable C++ (no files, threads or OS calls) shared by native and WASM.

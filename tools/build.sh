@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the native tools and tests (build/native) and the WebAssembly module
-# (build/wasm, copied to web/dist/). Usage: tools/build.sh [native|wasm|all]
+# (build/wasm; CMake writes it to web/dist/). Usage: tools/build.sh [native|wasm|all]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}

@@ -4,12 +4,6 @@
 set(MOUTHPIECE_WEB_DIST "${PROJECT_SOURCE_DIR}/web/dist" CACHE PATH
     "Where the WebAssembly module is written (the JS package loads it from web/dist)")
 
-# C++ exceptions must be catchable so that the bindings can turn them into JS
-# Errors (Emscripten disables catching by default). Native wasm exception
-# handling is zero-cost on the non-throwing path, unlike the JS-based scheme,
-# and every object must agree on the scheme, so it is set on mp_core for all.
-target_compile_options(mp_core PUBLIC -fwasm-exceptions)
-
 add_executable(mouthpiece_wasm bindings.cpp)
 target_link_libraries(mouthpiece_wasm PRIVATE mp_core)
 set_target_properties(mouthpiece_wasm PROPERTIES
@@ -20,7 +14,6 @@ set_target_properties(mouthpiece_wasm PROPERTIES
 # Node ("__dirname is not defined"); Node instead passes the bytes as wasmBinary.
 target_link_options(mouthpiece_wasm PRIVATE
   -O3
-  -fwasm-exceptions
   -lembind
   -sMODULARIZE=1
   -sEXPORT_ES6=1
