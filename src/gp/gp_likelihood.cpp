@@ -40,31 +40,44 @@ void checkShapes(const Kernel& kernel, const Mat& X, const Mat& Y, Approx approx
     if (!X.allFinite() || !Y.allFinite()) throw std::invalid_argument("GP: X or Y contains NaN/Inf");
 }
 
-// Shared factorisation of the sparse (DTC/FITC) covariance Q_ff + Lambda.
+// Shared factorisation of the sparse (DTC/FITC) covariance
+// Sigma = Q_ff + Lambda, Q_ff = K_fu K_uu^-1 K_uf = V^T V with V = Lu^-1 K_uf,
+// through A = K_uu + K_uf Lambda^-1 K_fu = Lu B Lu^T (Woodbury), B = I + V Lambda^-1 V^T
+// (well conditioned). Every O(N) step is a plain matrix product (GEMM/SYRK,
+// much faster than triangular solves with N right-hand sides), using the
+// explicit inverse of the M x M triangular factor.
 struct SparseFactors {
-    Eigen::LLT<Mat> Lu;  // chol(K_uu + jitter)
-    Mat V;               // Lu^-1 K_uf, so Q_ff = V^T V
-    Vec lambda;          // diagonal part of the covariance
-    Mat VL;              // V Lambda^-1
-    Eigen::LLT<Mat> LB;  // chol(B), B = I + V Lambda^-1 V^T
-    Mat C;               // B^-1 V Lambda^-1 Y
+    Mat Kuf;      // M x N
+    Mat Linv;     // Lu^-1, Lu = chol(K_uu + jitter)
+    Mat V;        // Lu^-1 K_uf
+    Mat Binv;     // B^-1
+    Vec lambda;   // diagonal part of Sigma
+    double logDetB = 0.0;  // log|A| - log|K_uu|
+    Mat C;        // A^-1 K_uf Lambda^-1 Y, M x D
 };
 
 SparseFactors sparseFactors(const Kernel& kernel, double noiseVar, const Mat& X, const Mat& Y, Approx approx,
                             const Mat& Xu) {
+    const Eigen::Index M = Xu.rows();
+    const Mat I = Mat::Identity(M, M);
     SparseFactors f;
-    f.Lu = choleskyWithJitter(kernel.sym(Xu), kInducingJitter, "K_uu");
-    f.V = f.Lu.matrixL().solve(kernel.cross(Xu, X));
+    const Eigen::LLT<Mat> Lu = choleskyWithJitter(kernel.sym(Xu), kInducingJitter, "K_uu");
+    f.Linv = Lu.matrixL().solve(I);
+    f.Kuf = kernel.cross(Xu, X);
+    f.V.noalias() = f.Linv.triangularView<Eigen::Lower>() * f.Kuf;
     if (approx == Approx::Fitc)
         // K_ii - Q_ii >= 0 in exact arithmetic; clamp rounding noise.
         f.lambda = (kernel.diag(X) - f.V.colwise().squaredNorm().transpose()).cwiseMax(0.0).array() + noiseVar;
     else
         f.lambda = Vec::Constant(X.rows(), noiseVar);
-    f.VL = f.V * f.lambda.cwiseInverse().asDiagonal();
-    Mat B = Mat::Identity(Xu.rows(), Xu.rows());
-    B.noalias() += f.VL * f.V.transpose();
-    f.LB = choleskyWithJitter(B, 0.0, "I + V Lambda^-1 V^T");
-    f.C = f.LB.solve(f.VL * Y);
+    Mat B = Mat::Identity(M, M);  // I + V Lambda^-1 V^T by a symmetric rank update
+    B.selfadjointView<Eigen::Lower>().rankUpdate(f.V * f.lambda.cwiseSqrt().cwiseInverse().asDiagonal());
+    B = B.selfadjointView<Eigen::Lower>();
+    const Eigen::LLT<Mat> LB = choleskyWithJitter(B, 0.0, "I + V Lambda^-1 V^T");
+    f.logDetB = 2.0 * LB.matrixLLT().diagonal().array().log().sum();
+    f.Binv = LB.solve(I);
+    // C = Lu^-T B^-1 V Lambda^-1 Y.
+    f.C.noalias() = f.Linv.transpose() * (f.Binv * (f.V * (f.lambda.cwiseInverse().asDiagonal() * Y)));
     return f;
 }
 
@@ -73,27 +86,39 @@ double sparseLogLikelihood(const Kernel& kernel, double logBeta, const Mat& X, c
     const double noiseVar = std::exp(-logBeta);
     const double N = static_cast<double>(X.rows()), D = static_cast<double>(Y.cols());
     const SparseFactors f = sparseFactors(kernel, noiseVar, X, Y, approx, Xu);
-    // alpha = (Q_ff + Lambda)^-1 Y by Woodbury.
-    const Mat alpha = f.lambda.cwiseInverse().asDiagonal() * (Y - f.V.transpose() * f.C);
-    const Mat& LBm = f.LB.matrixLLT();
-    const double logDet = f.lambda.array().log().sum() + 2.0 * LBm.diagonal().array().log().sum();
+    const Vec lambdaInv = f.lambda.cwiseInverse();
+    // alpha = Sigma^-1 Y = Lambda^-1 (Y - K_fu A^-1 K_uf Lambda^-1 Y).
+    Mat alpha = Y;
+    alpha.noalias() -= f.Kuf.transpose() * f.C;
+    alpha = lambdaInv.asDiagonal() * alpha;
+    const double logDet = f.lambda.array().log().sum() + f.logDetB;
     const double L = -0.5 * D * logDet - 0.5 * Y.cwiseProduct(alpha).sum() - 0.5 * N * D * kLog2Pi;
     if (!grad) return L;
 
-    // dL/dLambda_ii = (|alpha_i|^2 - D [Sigma^-1]_ii) / 2, [Sigma^-1]_ii = 1/lambda_i - |W_i|^2.
-    const Mat W = f.LB.matrixL().solve(f.VL);  // LB^-1 V Lambda^-1
-    const Vec sigmaInvDiag = f.lambda.cwiseInverse() - W.colwise().squaredNorm().transpose();
+    // dL/dSigma = (alpha alpha^T - D Sigma^-1) / 2, never formed (N x N). Its
+    // diagonal gives dL/dLambda; [Sigma^-1]_ii = 1/lambda_i - v_i^T B^-1 v_i / lambda_i^2.
+    const Mat W = f.Binv * f.V;
+    const Vec sigmaInvDiag =
+        lambdaInv - lambdaInv.cwiseAbs2().cwiseProduct(f.V.cwiseProduct(W).colwise().sum().transpose());
     const Vec gLambda = 0.5 * (alpha.rowwise().squaredNorm() - D * sigmaInvDiag);
-    // dL/dV = V (alpha alpha^T - D Sigma^-1), and V Sigma^-1 = B^-1 V Lambda^-1.
-    Mat gV = (f.V * alpha) * alpha.transpose();
-    gV.noalias() -= D * f.LB.matrixU().solve(W);
-    if (approx == Approx::Fitc) gV -= 2.0 * f.V * gLambda.asDiagonal();  // lambda_i depends on |v_i|^2
-
-    // Back through V = Lu^-1 K_uf: dK_uf = Lu^-T gV, dK_uu = -Lu^-T (gV V^T) Lu^-1 / 2.
-    const Mat gKuf = f.Lu.matrixU().solve(gV);
-    Mat T = gV * f.V.transpose();
-    T = 0.5 * (T + T.transpose()).eval();
-    const Mat gKuu = -0.5 * f.Lu.matrixU().solve(f.Lu.matrixU().solve(T).transpose().eval()).transpose();
+    // Sigma depends on K_uf and K_uu only through V = Lu^-1 K_uf: Q_ff = V^T V
+    // and, for FITC, Lambda = diag(K_ff - Q_ff) + noise. With H = dL/dQ_ff,
+    // dL/dV = 2 V H = (V alpha) alpha^T - D B^-1 V Lambda^-1 [- 2 V diag(gLambda)],
+    // using V Sigma^-1 = B^-1 V Lambda^-1; then dK_uf = Lu^-T dL/dV and
+    // dK_uu = -Lu^-T (V H V^T) Lu^-1 with V Sigma^-1 V^T = I - B^-1.
+    const Mat Va = f.V * alpha;
+    Mat gV = Va * alpha.transpose();
+    gV.noalias() -= D * (W * lambdaInv.asDiagonal());
+    Mat VHVt = 0.5 * (Va * Va.transpose() - D * (Mat::Identity(Xu.rows(), Xu.rows()) - f.Binv));
+    if (approx == Approx::Fitc) {
+        const Mat VG = f.V * gLambda.asDiagonal();
+        gV -= 2.0 * VG;
+        VHVt.noalias() -= VG * f.V.transpose();
+    }
+    const auto LinvT = f.Linv.triangularView<Eigen::Lower>().transpose();
+    const Mat gKuf = LinvT * gV;
+    Mat gKuu = -(LinvT * VHVt) * f.Linv.triangularView<Eigen::Lower>();
+    gKuu = 0.5 * (gKuu + gKuu.transpose()).eval();
 
     grad->dX = Mat::Zero(X.rows(), X.cols());
     grad->dXu = Mat::Zero(Xu.rows(), Xu.cols());
@@ -168,14 +193,11 @@ PredictionVectors predictionVectors(const Kernel& kernel, double logBeta, const 
         p.varMat = llt.solve(Mat::Identity(X.rows(), X.rows()));
         return p;
     }
-    // A = K_uu + K_uf Lambda^-1 K_fu = Lu B Lu^T: mean weights A^-1 K_uf Lambda^-1 Y = Lu^-T C,
-    // variance matrix K_uu^-1 - A^-1 = Lu^-T (I - B^-1) Lu^-1.
+    // Mean weights A^-1 K_uf Lambda^-1 Y, variance matrix K_uu^-1 - A^-1.
     const SparseFactors f = sparseFactors(kernel, p.noiseVar, X, Y, approx, Xu);
-    const int M = static_cast<int>(Xu.rows());
     p.support = Xu;
-    p.alpha = f.Lu.matrixU().solve(f.C);
-    const Mat inner = Mat::Identity(M, M) - f.LB.solve(Mat::Identity(M, M));
-    p.varMat = f.Lu.matrixU().solve(f.Lu.matrixU().solve(inner).transpose().eval()).transpose();
+    p.alpha = f.C;
+    p.varMat = f.Linv.transpose() * (Mat::Identity(Xu.rows(), Xu.rows()) - f.Binv) * f.Linv;
     p.varMat = 0.5 * (p.varMat + p.varMat.transpose()).eval();
     return p;
 }

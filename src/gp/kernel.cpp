@@ -123,9 +123,11 @@ Mat Kernel::rbf(const Term& t, const Mat& A, const Mat& B) const {
     const Vec w = perDim(t, 1, inputDim_);
     const Mat As = A * w.cwiseSqrt().asDiagonal();
     const Mat Bs = B * w.cwiseSqrt().asDiagonal();
+    // Norms evaluated once: as lazy expressions they would be recomputed per entry.
+    const Vec an = As.rowwise().squaredNorm(), bn = Bs.rowwise().squaredNorm();
     Mat d2 = (-2.0 * As) * Bs.transpose();
-    d2.colwise() += As.rowwise().squaredNorm();
-    d2.rowwise() += Bs.rowwise().squaredNorm().transpose();
+    d2.colwise() += an;
+    d2.rowwise() += bn.transpose();
     return (std::exp(t.logp[0]) * (-0.5 * d2.cwiseMax(0.0)).array().exp()).matrix();
 }
 

@@ -8,6 +8,10 @@
 
 #include "gp/random.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace mp::gp {
 
 namespace {
@@ -39,6 +43,17 @@ GpComponent observationGp(const Mat& centred, int q) {
     c.kernel.addRbf(q, true, v, 1.0).addBias(0.1 * v);
     c.logBeta = -std::log(0.1 * v);  // start with noise at 10% of the variance
     return c;
+}
+
+// Each evaluation allocates and frees several M x N temporaries (48 MB each at
+// N = 30,000, M = 200). glibc hands blocks that large back to the OS on free,
+// so every evaluation paid the page faults again: measured 1.74 s -> 0.66 s
+// CPU per evaluation at N = 10,000 once the memory is kept for reuse.
+void keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 // Cholesky failures at trial points become +inf so the optimiser backs off.
@@ -250,6 +265,7 @@ SgplvmObjective::Terms SgplvmObjective::terms(const Vec& theta) const {
 SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
                         const SgplvmConfig& cfg, const IterationCallback& callback, std::function<double()> clock) {
     cfg.validate();
+    keepFreedMemoryForReuse();
     SgplvmModel m;
     m.config = cfg;
     m.data = makeSgplvmData(audioSeqs, visualSeqs, cfg);

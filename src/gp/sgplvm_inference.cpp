@@ -126,8 +126,9 @@ Mat SgplvmInference::viterbiInit(const Mat& Ystar) const {
                                     " columns, the model expects " + std::to_string(audioDim()));
     // |y - mu|^2 = |y|^2 + |mu|^2 - 2 y.mu for all frames x states at once.
     Mat d2 = -2.0 * Ystar * stateAudioMean_.transpose();
-    d2.colwise() += Ystar.rowwise().squaredNorm();
-    d2.rowwise() += stateAudioMean_.rowwise().squaredNorm().transpose();
+    const Vec yn = Ystar.rowwise().squaredNorm(), mn = stateAudioMean_.rowwise().squaredNorm();
+    d2.colwise() += yn;
+    d2.rowwise() += mn.transpose();
     const double D = audioDim();
     const Eigen::RowVectorXd var = stateAudioVar_.transpose();
     const Eigen::RowVectorXd logNorm = -0.5 * D * (kLog2Pi + var.array().log());

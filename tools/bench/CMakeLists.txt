@@ -2,3 +2,7 @@
 add_executable(bench_mfcc bench_mfcc.cpp)
 target_link_libraries(bench_mfcc PRIVATE mp_native)
 target_compile_options(bench_mfcc PRIVATE -Wall -Wextra)
+
+add_executable(bench_gp_eval bench_gp_eval.cpp)
+target_link_libraries(bench_gp_eval PRIVATE mp_core)
+target_compile_options(bench_gp_eval PRIVATE -Wall -Wextra)

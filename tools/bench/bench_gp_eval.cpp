@@ -1,0 +1,92 @@
+// Cost of one SGPLVM training objective + gradient evaluation at corpus scale,
+// on synthetic data of the given size (the cost does not depend on the values).
+// Prints the mean time per evaluation and the share of each term.
+//
+//   bench_gp_eval [frames=30000] [inducing=200] [dyn_inducing=100] [evals=3]
+//                 [audio_dim=65] [visual_dim=30] [approx=fitc]
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <cstdlib>
+#include <string>
+
+#include "gp/random.hpp"
+#include "gp/sgplvm.hpp"
+
+using namespace mp::gp;
+
+namespace {
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+double cpuNow() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// Mean wall and CPU seconds per call (CPU time is the fair figure on a busy machine).
+struct Timing {
+    double wall, cpu;
+};
+template <class F>
+Timing timeIt(int reps, F&& f) {
+    const double w0 = now(), c0 = cpuNow();
+    for (int i = 0; i < reps; ++i) f();
+    return {(now() - w0) / reps, (cpuNow() - c0) / reps};
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    auto arg = [&](int i, int def) { return argc > i ? std::atoi(argv[i]) : def; };
+    const int N = arg(1, 30000), M = arg(2, 200), Md = arg(3, 100), evals = arg(4, 3), Dy = arg(5, 65),
+              Dz = arg(6, 30);
+    const Approx approx = parseApprox(argc > 7 ? argv[7] : "fitc");
+    const int seqLen = 100;
+    Rng rng(1);
+    std::vector<Eigen::MatrixXf> audio, visual;
+    for (int done = 0; done < N; done += seqLen) {
+        const int T = std::min(seqLen, N - done);
+        Eigen::MatrixXf y(T, Dy), z(T, Dz);
+        for (int i = 0; i < y.size(); ++i) y.data()[i] = static_cast<float>(rng.normal());
+        for (int i = 0; i < z.size(); ++i) z.data()[i] = static_cast<float>(rng.normal());
+        audio.push_back(y);
+        visual.push_back(z);
+    }
+    SgplvmConfig cfg;  // defaults: q = 8, RBF-ARD + bias, MLP 30 hidden on 3 past + 1 future frames
+    cfg.approx = approx;
+    cfg.numInducing = M;
+    cfg.dynamicsInducing = Md;
+    cfg.mlpInitIterations = 2;
+    cfg.maxIterations = 0;
+    const double t0 = now();
+    const SgplvmModel m = trainSgplvm(audio, visual, cfg);
+    std::printf("setup (data, PCA, 2 MLP-fit iterations): %.2f s\n", now() - t0);
+    const SgplvmObjective obj(m.data, cfg, m.params);
+    const Vec theta = obj.pack(m.params);
+    Vec g(theta.size());
+    std::printf("N=%d Dy=%d Dz=%d q=%d M=%d Mdyn=%d approx=%s params=%d (MLP input %d x %d hidden)\n", N, Dy, Dz,
+                cfg.latentDim, M, Md, approxName(approx), obj.numParams(), static_cast<int>(m.data.U.cols()),
+                cfg.mlpHidden);
+    const Timing full = timeIt(evals, [&] { obj(theta, g); });
+    std::printf("objective+gradient: %.3f s CPU, %.3f s wall per evaluation (mean of %d)\n", full.cpu, full.wall,
+                evals);
+
+    // Breakdown of one evaluation.
+    const SgplvmParams& p = m.params;
+    const Mat X = m.X;
+    GpGradient ga;
+    const Timing tA = timeIt(evals, [&] {
+        gpLogLikelihood(p.audio.kernel, p.audio.logBeta, X, m.data.Y, approx, p.audio.inducing, &ga);
+    });
+    const Timing tZ = timeIt(evals, [&] {
+        gpLogLikelihood(p.visual.kernel, p.visual.logBeta, X, m.data.Z, approx, p.visual.inducing, &ga);
+    });
+    Mat dX = Mat::Zero(X.rows(), X.cols());
+    const Timing tD = timeIt(evals, [&] {
+        dynamicsLogPrior(p.dyn.kernel, p.dyn.logBeta, X, m.data.transitions, approx, p.dyn.inducing, &dX, &ga);
+    });
+    Vec dW = Vec::Zero(p.mlp.numParams());
+    const Timing tW = timeIt(evals, [&] {
+        p.mlp.forward(m.data.U);
+        p.mlp.backward(m.data.U, dX, dW);
+    });
+    std::printf("  CPU s: audio GP %.3f, visual GP %.3f, dynamics GP %.3f, MLP forward+backward %.3f\n", tA.cpu, tZ.cpu,
+                tD.cpu, tW.cpu);
+    return 0;
+}
