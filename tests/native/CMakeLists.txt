@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test binary; each module adds its test file here.
 add_executable(mp_tests
   test_container.cpp
+  test_gp_alloc.cpp
   test_aam.cpp
   test_corpus.cpp
   test_face.cpp

@@ -1,0 +1,105 @@
+// The per-frame synthesis calls of the SGPLVM inference model make no heap
+// allocation once the model is loaded: back-constraint, visual/audio
+// prediction, the test-time objective with its gradient and latent
+// refinement. Eigen allocates through malloc, so this test binary counts
+// malloc calls (glibc only) by forwarding them to glibc's own entry points.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+
+#include "gp/random.hpp"
+#include "gp/sgplvm.hpp"
+#include "gp/sgplvm_inference.hpp"
+
+#if defined(__GLIBC__)
+namespace {
+std::atomic<bool> gArmed{false};
+std::atomic<long> gMallocs{0};
+void count() {
+    if (gArmed.load(std::memory_order_relaxed)) gMallocs.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+void* malloc(std::size_t n) {
+    count();
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t s) {
+    count();
+    return __libc_calloc(n, s);
+}
+void* realloc(void* p, std::size_t n) {
+    count();
+    return __libc_realloc(p, n);
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
+
+using namespace mp::gp;
+
+namespace {
+#if defined(__GLIBC__)
+long mallocsDuring(const std::function<void()>& f) {
+    gMallocs = 0;
+    gArmed = true;
+    f();
+    gArmed = false;
+    return gMallocs;
+}
+#endif
+}  // namespace
+
+TEST(GpHotPath, PerFrameInferenceDoesNotAllocate) {
+#if !defined(__GLIBC__)
+    GTEST_SKIP() << "malloc counting needs glibc";
+#else
+    Rng rng(3);
+    std::vector<Eigen::MatrixXf> audio, visual;
+    for (int s = 0; s < 4; ++s) {
+        Eigen::MatrixXf y(25, 5), z(25, 3);
+        for (int t = 0; t < 25; ++t) {
+            const double th = 0.2 * t + s;
+            for (int k = 0; k < 5; ++k) y(t, k) = static_cast<float>(std::sin((k + 1) * th) + 0.05 * rng.normal());
+            for (int k = 0; k < 3; ++k) z(t, k) = static_cast<float>(std::cos((k + 1) * th));
+        }
+        audio.push_back(y);
+        visual.push_back(z);
+    }
+    SgplvmConfig cfg;
+    cfg.latentDim = 3;
+    cfg.numInducing = 20;
+    cfg.dynamicsInducing = 15;
+    cfg.mlpHidden = 8;
+    cfg.maxIterations = 10;
+    const SgplvmInference inf = SgplvmInference::fromModel(trainSgplvm(audio, visual, cfg), 30);
+
+    const int T = 6;
+    const Mat Y = audio[1].topRows(T).cast<double>();
+    const Mat W = contextWindows(Y, cfg.past, cfg.future);
+    Mat X(T, 3), G(T, 3), Z(T, 3);
+    Eigen::RowVectorXd yhat(5);
+    const Eigen::RowVectorXd prev = Eigen::RowVectorXd::Zero(3);
+    LatentRefiner refiner(inf, T);
+    double sink = 0.0;
+    const auto perFrame = [&] {
+        for (int t = 0; t < T; ++t) {
+            inf.encode(W.row(t), X.row(t));
+            sink += inf.predictVisual(X.row(t), Z.row(t));
+            sink += inf.predictAudio(X.row(t), yhat, true);
+        }
+        sink += inf.testLogDensity(X, Y, &prev, &G);
+        sink += refiner.refine(Y, X, 3, &prev);
+    };
+    perFrame();  // warm-up
+    ASSERT_GT(mallocsDuring([] { Mat m(64, 64); m.setZero(); }), 0);  // the counter works
+    EXPECT_EQ(mallocsDuring(perFrame), 0);
+    EXPECT_TRUE(std::isfinite(sink));
+#endif
+}
