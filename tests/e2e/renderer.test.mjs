@@ -1,0 +1,114 @@
+// The WebGL renderer in headless Chromium on a synthetic appearance model
+// (random mean, basis, background): the texture the GPU rebuilds must equal
+// the CPU reconstruction, the canvas must show it warped onto the mesh over
+// the background, on WebGL2 and on the WebGL1 path, and the drawing buffer
+// must follow CSS size x devicePixelRatio.
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+
+import { launch, serve } from './helpers.mjs';
+
+let server, browser;
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+// Runs in the page: builds the synthetic model, draws one face, returns the
+// largest differences found. The mesh is a fan of 4 triangles over the
+// rectangle [2, 37] x [2, 27] of a 40 x 30 texture, drawn at the same place in
+// a 40 x 30 frame, so each canvas pixel inside it is exactly one texel.
+async function drawSynthetic({ origin, maxWebGL, paramCount }) {
+  const { FaceRenderer, reconstructTexture } = await import(`${origin}/web/renderer.mjs`);
+  let seed = 12345;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const w = 40, h = 30, n = w * h, P = paramCount;
+  const texCoords = new Float32Array([2, 2, 37, 2, 37, 27, 2, 27, 20, 15]);
+  const isInside = (x, y) => x >= 2 && x <= 37 && y >= 2 && y <= 27;
+  const mean = new Uint8Array(n * 4), basis = new Int8Array(n * 4 * P);
+  for (let i = 0; i < n; i++) {
+    for (let c = 0; c < 3; c++) mean[4 * i + c] = 30 + Math.floor(random() * 196);
+    mean[4 * i + 3] = isInside(i % w, Math.floor(i / w)) ? 255 : 0;
+  }
+  // Small basis values with large weights, so a bias of one level in the
+  // basis decoding moves the result by several levels.
+  for (let i = 0; i < basis.length; i++) basis[i] = Math.floor(random() * 41) - 20;
+  const rgba = new Uint8Array(n * 4).map((_, i) => (i % 4 === 3 ? 255 : Math.floor(random() * 256)));
+  const appearance = {
+    frameWidth: w, frameHeight: h, pointCount: 5, paramCount: P,
+    triangles: new Uint32Array([0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4]),
+    texture: { width: w, height: h, texCoords, mean, basis, basisScale: Float32Array.from({ length: P }, () => 0.3 + 0.7 * random()) },
+    background: { width: w, height: h, rgba },
+  };
+  const params = Float32Array.from({ length: P }, () => 4 * random() - 2);
+  const canvas = document.createElement('canvas');
+  canvas.style.cssText = `width:${w}px;height:${h}px;display:block`;
+  document.body.append(canvas);
+  const renderer = new FaceRenderer(canvas, appearance, { maxWebGL });
+  renderer.draw(params, texCoords);
+  const gpu = renderer.readTexture();
+  const { pixels } = renderer.readCanvas();
+  const cpu = reconstructTexture(appearance, params);
+  let texture = 0, face = 0, background = 0, clamped = 0;
+  for (let i = 0; i < n * 4; i++) texture = Math.max(texture, Math.abs(gpu[i] - cpu[i]));
+  for (let y = 0; y < h; y++) {
+    for (let x = 0; x < w; x++) {
+      const i = 4 * (y * w + x);
+      for (let c = 0; c < 3; c++) {
+        if (cpu[i + c] === 0 || cpu[i + c] === 255) clamped++;
+        // Away from the mesh border, where pixels are partly covered.
+        if (x >= 3 && x <= 36 && y >= 3 && y <= 26) face = Math.max(face, Math.abs(pixels[i + c] - cpu[i + c]));
+        if (!(x >= 1 && x <= 38 && y >= 1 && y <= 28)) background = Math.max(background, Math.abs(pixels[i + c] - rgba[i + c]));
+      }
+    }
+  }
+  const result = { version: renderer.webglVersion, texture, face, background, clamped, size: [canvas.width, canvas.height] };
+  renderer.dispose();
+  canvas.remove();
+  return result;
+}
+
+for (const maxWebGL of [2, 1]) {
+  test(`WebGL${maxWebGL}: GPU texture = CPU reconstruction, warped onto the mesh over the background`, async () => {
+    const page = await browser.newPage();
+    await page.goto(`${server.url}/web/demo/embed.html`);
+    const r = await page.evaluate(drawSynthetic, { origin: server.url, maxWebGL, paramCount: 7 });
+    assert.equal(r.version, maxWebGL);
+    assert.deepEqual(r.size, [40, 30]);
+    assert.ok(r.texture <= 1, `texture pass differs from the CPU by ${r.texture} levels`);
+    assert.ok(r.face <= 1, `face pixels differ from the texture by ${r.face} levels`);
+    assert.ok(r.background <= 1, `background pixels differ by ${r.background} levels`);
+    assert.ok(r.clamped > 0, 'the random model exercises clamping');
+    await page.close();
+  });
+}
+
+test('the drawing buffer is CSS size x devicePixelRatio, the face keeps its aspect ratio', async () => {
+  const context = await browser.newContext({ deviceScaleFactor: 2 });
+  const page = await context.newPage();
+  await page.goto(`${server.url}/web/demo/embed.html`);
+  const r = await page.evaluate(async (origin) => {
+    const { fitViewport } = await import(`${origin}/web/renderer.mjs`);
+    const { FaceRenderer } = await import(`${origin}/web/renderer.mjs`);
+    const canvas = document.createElement('canvas');
+    canvas.style.cssText = 'width:300px;height:100px;display:block';
+    document.body.append(canvas);
+    const one = new Uint8Array([255, 255, 255, 255]);
+    const renderer = new FaceRenderer(canvas, {
+      frameWidth: 360, frameHeight: 288, pointCount: 3, paramCount: 1, triangles: new Uint32Array([0, 1, 2]),
+      texture: { width: 1, height: 1, texCoords: new Float32Array(6), mean: one, basis: new Int8Array(4), basisScale: new Float32Array(1) },
+      background: { width: 1, height: 1, rgba: one },
+    });
+    const vp = renderer.draw(new Float32Array(1), new Float32Array(6));
+    return { size: [canvas.width, canvas.height], vp, expected: fitViewport(600, 200, 360, 288) };
+  }, server.url);
+  assert.deepEqual(r.size, [600, 200]);
+  assert.deepEqual(r.vp, r.expected);
+  assert.equal(r.vp.height, 200);
+  assert.ok(Math.abs(r.vp.width / r.vp.height - 360 / 288) < 0.01, `aspect ${r.vp.width}/${r.vp.height}`);
+  await context.close();
+});
