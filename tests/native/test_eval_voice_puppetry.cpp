@@ -132,4 +132,6 @@ TEST(EvalVoicePuppetry, RejectsBadInput) {
     train.generate(4, 40, 6);
     vp.train(train.audio, train.visual);
     EXPECT_THROW(vp.predict(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);  // trained on 5 audio features
+    // A single frame has no velocity: its face comes from the position term alone.
+    EXPECT_EQ(vp.predict(train.audio[0].topRows(1)).rows(), 1);
 }
