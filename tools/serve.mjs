@@ -7,6 +7,8 @@
 //   $MOUTHPIECE_MODEL               model file served as /models/grid-s1.mpm
 //                                   (default models/grid-s1.mpm)
 //   $MOUTHPIECE_SHARED              data directory (default ../shared)
+//   $MOUTHPIECE_WEB_DIST            WebAssembly build served as /web/dist/
+//                                   (default web/dist)
 //
 // Also importable: startServer({ port, host, model }) -> { server, url, close() }.
 import { execFile } from 'node:child_process';
@@ -21,6 +23,7 @@ import { promisify } from 'node:util';
 const repoRoot = fileURLToPath(new URL('..', import.meta.url));
 const sharedDir = process.env.MOUTHPIECE_SHARED ?? path.join(repoRoot, '..', 'shared');
 const gridVideo = path.join(sharedDir, 'data', 'grid-s1', 'video');
+const gridAlign = path.join(sharedDir, 'data', 'grid-s1', 'align');
 const cacheDir = path.join(tmpdir(), 'mouthpiece-grid-webm');
 const run = promisify(execFile);
 
@@ -60,15 +63,25 @@ async function gridWebm(id) {
   return transcoding.get(id);
 }
 
-// Held-out GRID ids (models/splits/test.txt) whose video is present.
-async function sampleIds() {
+// The words of a GRID clip from its alignment ("start end word" lines; sil and sp are pauses).
+async function gridWords(id) {
+  try {
+    const text = await readFile(path.join(gridAlign, `${id}.align`), 'utf8');
+    return text.split('\n').map((l) => l.trim().split(/\s+/)[2]).filter((w) => w && w !== 'sil' && w !== 'sp').join(' ');
+  } catch {
+    return '';
+  }
+}
+
+// Held-out GRID clips (models/splits/test.txt) whose video is present: [{ id, words }].
+async function samples() {
   const text = await readFile(path.join(repoRoot, 'models', 'splits', 'test.txt'), 'utf8');
   const ids = text.split('\n').map((l) => l.trim()).filter((l) => l && !l.startsWith('#'));
   const present = [];
   for (const id of ids) {
     try {
       await stat(path.join(gridVideo, `${id}.mpg`));
-      present.push(id);
+      present.push({ id, words: await gridWords(id) });
     } catch { /* clip not in this data directory */ }
   }
   return present;
@@ -86,20 +99,28 @@ async function sendFile(res, file, method) {
   createReadStream(file).pipe(res);
 }
 
-export function startServer({ port = 8080, host = '127.0.0.1', model = process.env.MOUTHPIECE_MODEL } = {}) {
+export function startServer({ port = 8080, host = '127.0.0.1', model = process.env.MOUTHPIECE_MODEL,
+                              webDist = process.env.MOUTHPIECE_WEB_DIST } = {}) {
   const modelFile = model ? path.resolve(model) : path.join(repoRoot, 'models', 'grid-s1.mpm');
+  const distDir = path.resolve(webDist ?? path.join(repoRoot, 'web', 'dist'));
   const server = createServer(async (req, res) => {
     const url = new URL(req.url, 'http://localhost');
     const p = url.pathname;
     try {
       if (p === '/' || p === '/demo' || p === '/demo/') {
         res.writeHead(302, { location: `/web/demo/${url.search}` }).end();
+      } else if (p === '/favicon.ico') {
+        res.writeHead(204).end();
       } else if (p === '/api/samples') {
-        res.writeHead(200, { 'content-type': 'application/json' }).end(JSON.stringify(await sampleIds()));
+        res.writeHead(200, { 'content-type': 'application/json' }).end(JSON.stringify(await samples()));
       } else if (p === '/models/grid-s1.mpm') {
         await sendFile(res, modelFile, req.method);
       } else if (/^\/grid\/[a-z0-9]+\.webm$/.test(p)) {
         await sendFile(res, await gridWebm(path.basename(p, '.webm')), req.method);
+      } else if (p.startsWith('/web/dist/')) {
+        const file = inside(distDir, p.slice('/web/dist/'.length));
+        if (!file) return res.writeHead(404).end('not found');
+        await sendFile(res, file, req.method);
       } else {
         const [, top, rest] = /^\/(web|models)\/(.*)$/.exec(p) ?? [];
         let file = top && inside(path.join(repoRoot, top), rest || '.');

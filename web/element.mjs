@@ -1,0 +1,112 @@
+// <mouthpiece-face>: a talking face for any page. Importing this module
+// registers the element.
+//
+//   <script type="module" src=".../web/element.mjs"></script>
+//   <mouthpiece-face model="models/grid-s1.mpm" src="speech.mp3"></mouthpiece-face>
+//
+// Attributes: model (URL of the .mpm; default the package's GRID model),
+// src (an audio file: the element shows player controls and the face speaks
+// it), microphone (shows a button that starts the microphone), lookahead
+// (frames, default 2). Methods: attachMicrophone(), attachMediaElement(el),
+// speak(audioBuffer), stop(); `face` is the TalkingFace behind it.
+// Events: `frame` (detail = { time, index, params, landmarks, variance, level }),
+// `error` (detail = { message, kind }; the message is also shown on the face),
+// `ready` once the model is loaded.
+import { TalkingFace } from './talking-face.mjs';
+
+const STYLE = `
+:host { display: inline-block; position: relative; width: 360px; height: 288px; background: #111; }
+canvas { display: block; width: 100%; height: 100%; }
+.controls { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; padding: 6px; }
+.controls:empty { display: none; }
+audio { flex: 1; min-width: 0; height: 32px; }
+button { font: inherit; padding: 4px 10px; }
+.message { position: absolute; inset: 0; display: none; align-items: center; justify-content: center;
+  padding: 16px; text-align: center; color: #fff; background: rgba(60, 0, 0, 0.82); font: 15px/1.4 system-ui, sans-serif; }
+.message.shown { display: flex; }
+`;
+
+export class MouthpieceFaceElement extends HTMLElement {
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    root.innerHTML = `<style>${STYLE}</style><canvas part="canvas"></canvas>
+      <div class="controls" part="controls"></div><div class="message" role="alert" part="message"></div>`;
+    this.canvas = root.querySelector('canvas');
+    this.controls = root.querySelector('.controls');
+    this.messageBox = root.querySelector('.message');
+  }
+
+  connectedCallback() {
+    if (this.face) return;
+    const lookahead = this.hasAttribute('lookahead') ? Number(this.getAttribute('lookahead')) : undefined;
+    const model = this.getAttribute('model');
+    const options = { ...(model && { model: new URL(model, document.baseURI).href }), ...(lookahead !== undefined && { lookahead }) };
+    this.face = new TalkingFace(this.canvas, options);
+    this.face.addEventListener('frame', (e) => this.dispatchEvent(new CustomEvent('frame', { detail: e.detail })));
+    this.face.addEventListener('error', (e) => this.showError(e.error));
+    this.face.ready.then(() => this.dispatchEvent(new Event('ready')), () => {});
+    this.#buildControls();
+  }
+
+  disconnectedCallback() {
+    this.face?.dispose();
+    this.face = null;
+  }
+
+  #buildControls() {
+    this.controls.replaceChildren();
+    if (this.hasAttribute('microphone')) {
+      const button = document.createElement('button');
+      button.textContent = 'Microphone';
+      button.onclick = () => (this.face.source?.kind === 'microphone' ? this.stop() : this.attachMicrophone().catch(() => {}));
+      this.face.addEventListener('sourcechange', (e) => {
+        button.textContent = e.detail.kind === 'microphone' ? 'Stop' : 'Microphone';
+      });
+      this.controls.append(button);
+    }
+    const src = this.getAttribute('src');
+    if (src) {
+      const audio = document.createElement('audio');
+      audio.controls = true;
+      audio.crossOrigin = 'anonymous';  // else a cross-origin file reaches the synthesiser as silence
+      audio.src = new URL(src, document.baseURI).href;
+      audio.addEventListener('play', () => {
+        if (this.face.source?.node?.mediaElement !== audio) this.attachMediaElement(audio).catch(() => {});
+      });
+      this.controls.append(audio);
+    }
+  }
+
+  // Shows `error` (a FaceError or any Error) over the face and fires `error`.
+  showError(error) {
+    this.messageBox.textContent = error.message;
+    this.messageBox.classList.add('shown');
+    this.dispatchEvent(new CustomEvent('error', { detail: { message: error.message, kind: error.kind ?? 'other' } }));
+  }
+
+  clearError() {
+    this.messageBox.classList.remove('shown');
+  }
+
+  attachMicrophone() {
+    this.clearError();
+    return this.face.attachMicrophone();
+  }
+
+  attachMediaElement(element) {
+    this.clearError();
+    return this.face.attachMediaElement(element);
+  }
+
+  speak(audioBuffer) {
+    this.clearError();
+    return this.face.speak(audioBuffer);
+  }
+
+  stop() {
+    this.face.stop();
+  }
+}
+
+if (!customElements.get('mouthpiece-face')) customElements.define('mouthpiece-face', MouthpieceFaceElement);
