@@ -160,7 +160,7 @@ export class TalkingFace extends EventTarget {
     this.stop();
     await audio.ctx.resume();
     const node = await makeSource(audio.ctx);
-    audio.node.port.postMessage({ type: 'restart' });
+    audio.node.port.postMessage({ type: 'start' });
     this.timeline.clear();
     node.connect(audio.node);
     if (audible) node.connect(audio.delay);
@@ -239,6 +239,7 @@ export class TalkingFace extends EventTarget {
   stop() {
     if (!this.source) return;
     this.source.stop();
+    this.audio.node.port.postMessage({ type: 'stop' });
     this.source = null;
     this.dispatchEvent(new CustomEvent('sourcechange', { detail: { kind: null } }));
   }

@@ -11,7 +11,8 @@
 //     the frame's input audio; costMs: time spent in the synthesiser since the
 //     previous post (pushes that completed no frame included).
 //   { type: 'error', message }
-// Messages from it: { type: 'restart' } starts a new stream (a new source).
+// Messages from it: { type: 'start' } starts a new stream (a new source);
+// { type: 'stop' } idles until the next start (nothing is synthesised).
 import { createSynthesizer } from './index.mjs';
 
 const FPS = 25;
@@ -23,8 +24,10 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
     this.streamOptions = { lookahead, iterations };
     this.mono = new Float32Array(128);
     this.synth = null;
-    this.port.onmessage = (e) => {
-      if (e.data.type === 'restart' && this.synth) this.#newStream();
+    this.active = false;
+    this.port.onmessage = ({ data }) => {
+      this.active = data.type === 'start';
+      if (this.active && this.synth) this.#newStream();
     };
     createSynthesizer({ model, wasmModule })
       .then((synth) => {
@@ -69,7 +72,7 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
   }
 
   process(inputs, outputs) {
-    if (!this.stream) return true;
+    if (!this.stream || !this.active) return true;
     const n = outputs[0][0]?.length ?? 128;
     const mono = this.#downmix(inputs[0], n);
     this.startTime ??= currentTime;
