@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <stdexcept>
@@ -113,6 +114,18 @@ OptimizeResult minimizeLbfgs(const Objective& f, const Eigen::VectorXd& x0, cons
 }
 
 }  // namespace
+
+std::string describe(const IterationInfo& info) {
+    char buf[160];
+    int n = std::snprintf(buf, sizeof buf, "iter %d/%d  f %.6g  |g| %.3g", info.iteration, info.maxIterations,
+                          info.objective, info.gradNorm);
+    if (info.elapsedSeconds >= 0.0 && info.iteration > 0) {
+        const long eta = std::lround(std::max(info.etaSeconds, 0.0));
+        std::snprintf(buf + n, sizeof buf - n, "  %.3g s/iter  ETA %ldm%02lds", info.elapsedSeconds / info.iteration,
+                      eta / 60, eta % 60);
+    }
+    return buf;
+}
 
 const char* optimizerName(Optimizer o) { return o == Optimizer::Scg ? "scg" : "lbfgs"; }
 

@@ -25,6 +25,9 @@ struct IterationInfo {
 };
 using IterationCallback = std::function<void(const IterationInfo&)>;
 
+// One progress line: "iter 12/200  f 1.2345e+05  |g| 3.2e+02  0.81 s/iter  ETA 2m41s".
+std::string describe(const IterationInfo& info);
+
 struct OptimizeOptions {
     int maxIterations = 100;
     double gradTol = 1e-6;  // stop when |grad| < gradTol

@@ -66,6 +66,18 @@ TEST_P(Rosenbrock, StopsAtMaxIterationsAndReportsEta) {
 INSTANTIATE_TEST_SUITE_P(BothOptimizers, Rosenbrock, ::testing::Values(Optimizer::Scg, Optimizer::Lbfgs),
                          [](const auto& info) { return std::string(optimizerName(info.param)); });
 
+TEST(Optimize, DescribeFormatsAProgressLine) {
+    IterationInfo it;
+    it.iteration = 12;
+    it.maxIterations = 200;
+    it.objective = 123450.0;
+    it.gradNorm = 320.0;
+    EXPECT_EQ(describe(it), "iter 12/200  f 123450  |g| 320");
+    it.elapsedSeconds = 9.72;
+    it.etaSeconds = 161.0;
+    EXPECT_EQ(describe(it), "iter 12/200  f 123450  |g| 320  0.81 s/iter  ETA 2m41s");
+}
+
 TEST(Optimize, NamesParseAndBadNamesThrow) {
     EXPECT_EQ(parseOptimizer("scg"), Optimizer::Scg);
     EXPECT_EQ(parseOptimizer("lbfgs"), Optimizer::Lbfgs);
