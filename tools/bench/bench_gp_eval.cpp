@@ -1,6 +1,7 @@
 // Cost of one SGPLVM training objective + gradient evaluation at corpus scale,
 // on synthetic data of the given size (the cost does not depend on the values).
-// Prints the mean time per evaluation and the share of each term.
+// Prints the mean time per evaluation and the share of each term, then the
+// per-frame cost of the synthesis calls (they depend on M and the dimensions, not N).
 //
 //   bench_gp_eval [frames=30000] [inducing=200] [dyn_inducing=100] [evals=3]
 //                 [audio_dim=65] [visual_dim=30] [approx=fitc]
@@ -12,6 +13,7 @@
 
 #include "gp/random.hpp"
 #include "gp/sgplvm.hpp"
+#include "gp/sgplvm_inference.hpp"
 
 using namespace mp::gp;
 
@@ -88,5 +90,25 @@ int main(int argc, char** argv) {
     });
     std::printf("  CPU s: audio GP %.3f, visual GP %.3f, dynamics GP %.3f, MLP forward+backward %.3f\n", tA.cpu, tZ.cpu,
                 tD.cpu, tW.cpu);
+
+    // Synthesis side: a 10-frame window.
+    const SgplvmInference inf = SgplvmInference::fromModel(m, 300);
+    const int T = 10, reps = 2000;
+    const Mat Yw = m.data.Y.topRows(T).rowwise() + m.data.audioMean;
+    const Mat Uw = m.data.U.topRows(T);
+    Mat Xw(T, cfg.latentDim), Zw(T, Dz), Gw(T, cfg.latentDim);
+    const Timing enc = timeIt(reps, [&] { inf.encode(Uw.row(0), Xw.row(0)); });
+    for (int t = 0; t < T; ++t) inf.encode(Uw.row(t), Xw.row(t));
+    const Timing mean = timeIt(reps, [&] { inf.predictVisual(Xw.row(0), Zw.row(0)); });
+    const Timing var = timeIt(reps, [&] { inf.predictVisual(Xw.row(0), Zw.row(0), true); });
+    const Timing obj10 = timeIt(reps / 10, [&] { inf.testLogDensity(Xw, Yw, nullptr, &Gw); });
+    LatentRefiner refiner(inf, T);
+    const Timing ref = timeIt(reps / 100, [&] {
+        Mat X = Xw;
+        refiner.refine(Yw, X, 5);
+    });
+    std::printf("synthesis (CPU us): encode %.1f, visual mean %.1f, mean+variance %.1f, test objective+gradient "
+                "over %d frames %.1f, refine %d frames x 5 SCG iterations %.1f\n",
+                1e6 * enc.cpu, 1e6 * mean.cpu, 1e6 * var.cpu, T, 1e6 * obj10.cpu, T, 1e6 * ref.cpu);
     return 0;
 }
