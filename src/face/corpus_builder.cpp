@@ -154,7 +154,7 @@ struct ClipResult {
     int width = 0, height = 0;
     double fps = 0;
     long reusedBox = 0, interpolated = 0, unusable = 0;
-    bool fromCache = false;
+    bool fromCache = false, mfccPadded = false;
     std::string error;
     std::vector<std::string> notes;
 };
@@ -193,12 +193,13 @@ ClipResult buildClip(const std::string& video, const CorpusBuildOptions& options
 
     const io::AudioData audio = io::readAudio(video);
     r.clip.mfcc = audio::computeMfcc(audio.samples.data(), audio.samples.size(), audio.sampleRate, mfcc);
-    const long mfccRows = long(r.clip.mfcc.rows());
-    if (const int padded = alignMfccToFrames(r.clip.mfcc, r.clip.frames(), options.maxMfccPad))
-        r.notes.push_back(r.clip.id + ": audio gives " + std::to_string(mfccRows) + " MFCC frames for " +
+    const Eigen::Index mfccRows = r.clip.mfcc.rows();
+    const int padded = alignMfccToFrames(r.clip.mfcc, r.clip.frames(), options.maxMfccPad);
+    r.mfccPadded = padded > 0;
+    if (padded)
+        r.notes.push_back(r.clip.id + ": audio gives " + std::to_string(long(mfccRows)) + " MFCC frames for " +
                           std::to_string(r.clip.frames()) + " video frames; repeated the last " +
                           std::to_string(padded));
-    if (options.perClip) options.perClip(r.clip);
     return r;
 }
 
@@ -222,10 +223,10 @@ std::string CorpusBuildReport::summary() const {
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "frames: %ld; detected %ld (%.2f%%), tracked with a reused box %ld (%.2f%%), interpolated %ld "
-                  "(%.2f%%), unusable %ld (%.2f%%)\nclips from the landmark cache: %ld; clips with no face at all: "
-                  "%zu; failed clips: %zu",
+                  "(%.2f%%), unusable %ld (%.2f%%)\nclips from the landmark cache: %ld; with audio padded to the video: "
+                  "%ld; with no face at all: %zu; failed: %zu",
                   frames, detected, pct(detected), reusedBox, pct(reusedBox), interpolated, pct(interpolated),
-                  unusable, pct(unusable), clipsFromCache, noFaceClips.size(), failed.size());
+                  unusable, pct(unusable), clipsFromCache, clipsMfccPadded, noFaceClips.size(), failed.size());
     std::string s = buf;
     for (const auto& id : noFaceClips) s += "\n  no face: " + id;
     for (const auto& f : failed) s += "\n  failed: " + f;
@@ -289,6 +290,7 @@ io::Corpus buildCorpus(const std::vector<std::string>& videos, const CorpusBuild
         report.interpolated += r.interpolated;
         report.unusable += r.unusable;
         report.clipsFromCache += r.fromCache;
+        report.clipsMfccPadded += r.mfccPadded;
         if (r.unusable == r.clip.frames()) report.noFaceClips.push_back(r.clip.id);
         report.notes.insert(report.notes.end(), r.notes.begin(), r.notes.end());
         corpus.clips.push_back(std::move(r.clip));

@@ -3,7 +3,6 @@
 // disk so a rerun does not track again), short face gaps interpolated, and
 // the MFCCs of the clip's audio aligned to its video frames.
 #include <Eigen/Core>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,15 +39,13 @@ struct CorpusBuildOptions {
     int maxMfccPad = 3;    // frames of audio shortfall tolerated per clip
     TrackerOptions tracker;
     std::string mfccPreset = "model";  // audio::MfccConfig::preset name
-    // Optional per-clip step after landmarks and MFCC (e.g. AAM parameters
-    // into clip.aam). Runs on worker threads, concurrently: must be
-    // thread-safe. An exception fails that clip like any other error.
-    std::function<void(io::CorpusClip&)> perClip;
 };
+// (AAM parameters, `<id>/aam`, are added to a built corpus by `mouthpiece aam project`.)
 
 struct CorpusBuildReport {
     long frames = 0, detected = 0, reusedBox = 0, interpolated = 0, unusable = 0;
     long clipsFromCache = 0;
+    long clipsMfccPadded = 0;                      // audio a frame or few shorter than the picture
     std::vector<std::string> noFaceClips;          // clips without a single usable frame
     std::vector<std::string> failed;               // "ID: reason", in input order
     std::vector<std::string> notes;                // MFCC padding, reused boxes, ...
