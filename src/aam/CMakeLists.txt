@@ -6,6 +6,7 @@ target_sources(mp_core PRIVATE
   warp.cpp
   pca.cpp
   quantise.cpp
+  texture_images.cpp
   model.cpp
   trainer.cpp
   fit.cpp

@@ -5,13 +5,17 @@
 #include <emscripten/val.h>
 
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "aam/texture_images.hpp"
 #include "audio/mfcc.hpp"
 #include "io/container.hpp"
+#include "synth/model.hpp"
+#include "synth/synthesizer.hpp"
 
 namespace {
 
@@ -49,11 +53,15 @@ void copyFromJs(const val& array, const char* type, const char* what, std::vecto
     val(emscripten::typed_memory_view(out.size(), out.data())).call<void>("set", array);
 }
 
-// A JS-owned copy of `n` values at `p` (a view alone would be detached when
-// WASM memory grows).
-val float32ArrayCopy(const float* p, size_t n) {
-    return val::global("Float32Array").new_(val(emscripten::typed_memory_view(n, p)));
+// A JS-owned copy of `n` values at `p` in a typed array of the given type (a
+// view alone would be detached when WASM memory grows).
+template <class T>
+val typedArrayCopy(const char* type, const T* p, size_t n) {
+    return val::global(type).new_(val(emscripten::typed_memory_view(n, p)));
 }
+val float32ArrayCopy(const float* p, size_t n) { return typedArrayCopy("Float32Array", p, n); }
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // { meta: {key: value}, arrays: [{name, dtype, shape}] } of a container's bytes.
 val inspectContainer(const val& bytes) {
@@ -132,6 +140,175 @@ private:
     std::vector<float> input_, output_;  // reused so a push allocates nothing once warm
 };
 
+// A loaded model (.mpm). Streams share ownership, so deleting the JS Model
+// while a stream lives cannot leave the stream pointing at freed memory.
+class Model {
+public:
+    explicit Model(const val& bytes)
+        : model_(rethrowAsJsError([&] {
+              std::vector<uint8_t> data;
+              copyFromJs(bytes, "Uint8Array", "Model: bytes", data);
+              return std::make_shared<const mp::synth::Model>(mp::synth::Model::fromBytes(data.data(), data.size()));
+          })) {}
+
+    int paramCount() const { return model_->paramCount(); }
+    int landmarkCount() const { return model_->landmarkCount(); }
+    double fps() const { return mp::synth::SynthResult::kFps; }
+    // The file's provenance metadata ("info/..." keys without the prefix).
+    val info() const {
+        val out = val::object();
+        for (const auto& [key, value] : model_->info) out.set(key, value);
+        return out;
+    }
+
+    // { frames, params: Float32Array(frames x P), landmarks: (frames x 2L), variance: (frames) }
+    // of a whole mono buffer; `init` is "bc" or "hmm".
+    val synthesize(const val& pcm, double sampleRate, const std::string& init, int iterations) const {
+        return rethrowAsJsError([&] {
+            std::vector<float> samples;
+            copyFromJs(pcm, "Float32Array", "synthesize: pcm", samples);
+            if (iterations < 0) throw std::invalid_argument("synthesize: iterations must be >= 0");
+            const mp::synth::SynthOptions options{mp::synth::parseLatentInit(init), iterations};
+            const mp::synth::SynthResult r = mp::synth::synthesize(*model_, samples.data(), samples.size(), sampleRate, options);
+            // Row-major copies: the result matrices are column-major.
+            const RowMat params = r.params, landmarks = r.landmarks;
+            val out = val::object();
+            out.set("frames", r.frames());
+            out.set("params", float32ArrayCopy(params.data(), size_t(params.size())));
+            out.set("landmarks", float32ArrayCopy(landmarks.data(), size_t(landmarks.size())));
+            out.set("variance", float32ArrayCopy(r.variance.data(), size_t(r.variance.size())));
+            return out;
+        });
+    }
+
+    // Everything a GPU renderer needs to draw the face (see web/index.d.ts, Appearance).
+    val appearance() const {
+        return rethrowAsJsError([&] {
+            const mp::aam::AamModel& aam = model_->aam;
+            const mp::aam::AamModel::Parts& parts = aam.parts();
+            const int points = aam.pointCount(), P = aam.paramCount();
+            const RowMat shapeBasis = parts.shapeBasis;  // [2 * points][P]
+            std::vector<uint32_t> triangles;
+            for (const auto& t : parts.triangles) triangles.insert(triangles.end(), t.begin(), t.end());
+            const mp::aam::TextureImages images = mp::aam::textureImages(aam);
+            const std::vector<uint8_t> background = mp::aam::toRgba(aam.background());
+
+            val texture = val::object();
+            texture.set("width", images.width);
+            texture.set("height", images.height);
+            texture.set("texCoords", float32ArrayCopy(aam.warp().frameShape().data(), size_t(2 * points)));
+            texture.set("mean", typedArrayCopy("Uint8Array", images.mean.data(), images.mean.size()));
+            texture.set("basis", typedArrayCopy("Int8Array", images.basis.data(), images.basis.size()));
+            texture.set("basisScale", float32ArrayCopy(images.basisScale.data(), images.basisScale.size()));
+            val bg = val::object();
+            bg.set("width", aam.background().width);
+            bg.set("height", aam.background().height);
+            bg.set("rgba", typedArrayCopy("Uint8Array", background.data(), background.size()));
+
+            val out = val::object();
+            out.set("frameWidth", aam.frameWidth());
+            out.set("frameHeight", aam.frameHeight());
+            out.set("pointCount", points);
+            out.set("paramCount", P);
+            out.set("meanShape", float32ArrayCopy(aam.meanShape().data(), size_t(2 * points)));
+            out.set("shapeBasis", float32ArrayCopy(shapeBasis.data(), size_t(shapeBasis.size())));
+            out.set("triangles", typedArrayCopy("Uint32Array", triangles.data(), triangles.size()));
+            out.set("texture", texture);
+            out.set("background", bg);
+            return out;
+        });
+    }
+
+    // The AAM's own texture of `params` (RGB over the texture pixels, then the
+    // raster index of each texture pixel): the reference a GPU renderer's
+    // reconstruction is checked against.
+    val textureFromParams(const val& params) const {
+        return rethrowAsJsError([&] {
+            std::vector<float> c;
+            copyFromJs(params, "Float32Array", "textureFromParams: params", c);
+            const Eigen::VectorXf t = model_->aam.textureFromParams(Eigen::Map<const Eigen::VectorXf>(c.data(), c.size()));
+            const std::vector<int>& pixels = model_->aam.warp().pixels();
+            val out = val::object();
+            out.set("rgb", float32ArrayCopy(t.data(), size_t(t.size())));
+            out.set("pixels", typedArrayCopy("Int32Array", pixels.data(), pixels.size()));
+            return out;
+        });
+    }
+
+    const std::shared_ptr<const mp::synth::Model>& shared() const { return model_; }
+
+private:
+    std::shared_ptr<const mp::synth::Model> model_;
+};
+
+// Live synthesis: push() Float32 PCM at the rate given at construction, in
+// chunks of any size; each call returns the frames it completed as one batch
+// { first, count, params: Float32Array(count x P), landmarks: (count x 2L),
+// variance: (count) } so a 128-sample AudioWorklet quantum costs one call.
+class SynthStream {
+public:
+    // The stream is made before the model is shared, so a constructor that
+    // throws (a bad rate) leaves no reference behind to keep the model alive.
+    SynthStream(const Model& model, double sampleRate, int lookahead, int iterations)
+        : stream_(rethrowAsJsError([&] {
+              return std::make_unique<mp::synth::StreamingSynthesizer>(*model.shared(), sampleRate, lookahead, iterations);
+          })),
+          model_(model.shared()),
+          collect_([this](const mp::synth::StreamFrame& f) {
+              if (variance_.empty()) first_ = f.index;
+              params_.insert(params_.end(), f.params, f.params + model_->paramCount());
+              landmarks_.insert(landmarks_.end(), f.landmarks, f.landmarks + 2 * model_->landmarkCount());
+              variance_.push_back(f.variance);
+          }) {}
+
+    ~SynthStream() { stream_.reset(); }  // before the model it refers to
+
+    val push(const val& pcm) {
+        return rethrowAsJsError([&] {
+            copyFromJs(pcm, "Float32Array", "SynthStream.push: pcm", input_);
+            startBatch();
+            stream_->push(input_.data(), input_.size(), collect_);
+            return batch();
+        });
+    }
+
+    val finish() {
+        return rethrowAsJsError([&] {
+            startBatch();
+            stream_->finish(collect_);
+            return batch();
+        });
+    }
+
+    int latencyFrames() const { return stream_->latencyFrames(); }
+    int lookahead() const { return stream_->lookahead(); }
+    int framesEmitted() const { return stream_->framesEmitted(); }
+
+private:
+    void startBatch() {
+        params_.clear();
+        landmarks_.clear();
+        variance_.clear();
+        first_ = stream_->framesEmitted();
+    }
+    val batch() const {
+        val out = val::object();
+        out.set("first", first_);
+        out.set("count", int(variance_.size()));
+        out.set("params", float32ArrayCopy(params_.data(), params_.size()));
+        out.set("landmarks", float32ArrayCopy(landmarks_.data(), landmarks_.size()));
+        out.set("variance", float32ArrayCopy(variance_.data(), variance_.size()));
+        return out;
+    }
+
+    std::unique_ptr<mp::synth::StreamingSynthesizer> stream_;
+    std::shared_ptr<const mp::synth::Model> model_;
+    mp::synth::FrameCallback collect_;
+    // Reused so a push allocates nothing once warm.
+    std::vector<float> input_, params_, landmarks_, variance_;
+    int first_ = 0;
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(mouthpiece) {
@@ -144,4 +321,20 @@ EMSCRIPTEN_BINDINGS(mouthpiece) {
         .property("dim", &MfccStream::dim)
         .property("framesEmitted", &MfccStream::framesEmitted)
         .property("framePeriodSeconds", &MfccStream::framePeriodSeconds);
+    emscripten::class_<Model>("Model")
+        .constructor<val>()
+        .property("paramCount", &Model::paramCount)
+        .property("landmarkCount", &Model::landmarkCount)
+        .property("fps", &Model::fps)
+        .function("info", &Model::info)
+        .function("synthesize", &Model::synthesize)
+        .function("appearance", &Model::appearance)
+        .function("textureFromParams", &Model::textureFromParams);
+    emscripten::class_<SynthStream>("SynthStream")
+        .constructor<const Model&, double, int, int>()
+        .function("push", &SynthStream::push)
+        .function("finish", &SynthStream::finish)
+        .property("latencyFrames", &SynthStream::latencyFrames)
+        .property("lookahead", &SynthStream::lookahead)
+        .property("framesEmitted", &SynthStream::framesEmitted);
 }

@@ -14,6 +14,10 @@ export const repoRoot = fileURLToPath(new URL('../..', import.meta.url));
 export const sharedDir = process.env.MOUTHPIECE_SHARED ?? path.join(repoRoot, '..', 'shared');
 export const gridS1 = (id) => path.join(sharedDir, 'data', 'grid-s1', 'video', `${id}.mpg`);
 
+// The model the tests synthesise with: the shipped one, or $MOUTHPIECE_MODEL
+// (a path, relative to the repository root or absolute) while developing.
+export const modelPath = path.resolve(repoRoot, process.env.MOUTHPIECE_MODEL ?? path.join('models', 'grid-s1.mpm'));
+
 let corePromise;
 // One instance of the WASM core per test file.
 export function core() {

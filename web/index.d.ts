@@ -1,0 +1,126 @@
+// Type declarations of the mouthpiece package (web/index.mjs).
+
+/** Video frames per second of every result (one frame per 40 ms of audio). */
+export const FPS: 25;
+/** Refinement iterations per frame a stream uses unless told otherwise. */
+export const DEFAULT_STREAM_ITERATIONS: number;
+/** Refinement iterations of offline synthesis unless told otherwise. */
+export const DEFAULT_OFFLINE_ITERATIONS: number;
+
+export interface CreateOptions {
+  /** The model (.mpm) as bytes or a URL string (in Node also a file path); default: the bundled GRID s1 model. */
+  model?: Uint8Array | ArrayBuffer | string | URL;
+  /** The core's .wasm bytes (scopes that cannot fetch it, e.g. an AudioWorklet). */
+  wasmBinary?: ArrayBuffer | Uint8Array;
+  /** The core's .wasm compiled elsewhere (e.g. posted from the main thread to an AudioWorklet). */
+  wasmModule?: WebAssembly.Module;
+  /** Emscripten's instantiateWasm hook. */
+  instantiateWasm?: (imports: WebAssembly.Imports, receive: (instance: WebAssembly.Instance) => void) => object;
+  /** Emscripten's locateFile hook. */
+  locateFile?: (path: string, prefix: string) => string;
+}
+
+export interface SynthesizeOptions {
+  /** Latent initialisation: back-constraint ('bc', default) or HMM/Viterbi ('hmm'). */
+  init?: 'bc' | 'hmm';
+  /** Refinement iterations under the GP likelihood and dynamics (default 20; 0 keeps the initialisation). */
+  iterations?: number;
+}
+
+export interface SynthesisResult {
+  fps: number;
+  frames: number;
+  /** frames x paramCount AAM parameters, row-major. */
+  params: Float32Array;
+  /** frames x 2*landmarkCount: x0, y0, x1, y1, ... in the model's video-frame pixels, row-major. */
+  landmarks: Float32Array;
+  /** frames: GP predictive variance of the parameters. */
+  variance: Float32Array;
+}
+
+export interface StreamOptions {
+  /** Frames of future audio used to refine each frame (default 2; 0: back-constraint only). */
+  lookahead?: number;
+  /** Refinement iterations per frame (default DEFAULT_STREAM_ITERATIONS). */
+  iterations?: number;
+}
+
+export interface StreamFrame {
+  /** 25 Hz frame number from the start of the stream. */
+  index: number;
+  /** Start of the frame's audio, seconds from the start of the stream. */
+  time: number;
+  /** paramCount AAM parameters (a view, valid as long as you keep it). */
+  params: Float32Array;
+  /** 2*landmarkCount coordinates in video-frame pixels. */
+  landmarks: Float32Array;
+  variance: number;
+}
+
+/** Everything a GPU renderer needs to draw the face; pixel centres are at integer coordinates. */
+export interface Appearance {
+  /** The video frame the model describes. */
+  frameWidth: number;
+  frameHeight: number;
+  pointCount: number;
+  /** P: parameters per frame. */
+  paramCount: number;
+  /** 2*pointCount: landmarks in video pixels at the reference pose. */
+  meanShape: Float32Array;
+  /** Row-major [2*pointCount][P]: shape = meanShape + shapeBasis * params. */
+  shapeBasis: Float32Array;
+  /** 3 point indices per triangle of the mesh. */
+  triangles: Uint32Array;
+  texture: {
+    /** The texture (mean-shape) frame. */
+    width: number;
+    height: number;
+    /** 2*pointCount: each landmark's position in the texture frame, pixels. */
+    texCoords: Float32Array;
+    /** width*height*4 RGBA; alpha 255 inside the mesh, 0 outside. */
+    mean: Uint8Array;
+    /** P images of width*height*4 (image i at offset i*width*height*4), RGBA with A unused (0), quantised. */
+    basis: Int8Array;
+    /** P: texture = mean + sum_p params[p] * basisScale[p] * basis_p (RGB, 0..255 units). */
+    basisScale: Float32Array;
+  };
+  /** The still background the face is drawn over (frameWidth x frameHeight). */
+  background: { width: number; height: number; rgba: Uint8Array };
+}
+
+export declare class SynthStream {
+  readonly lookahead: number;
+  readonly iterations: number;
+  /** Frames of audio after a frame's own that it waits for (back-constraint context + look-ahead). */
+  readonly latencyFrames: number;
+  /** Audio after the start of a frame that must arrive before it comes out, ms ((latencyFrames + 1) * 40). */
+  readonly latencyMs: number;
+  /** The rate fixed by the first push, or null before it. */
+  readonly sampleRate: number | null;
+  /**
+   * Feeds mono PCM of any length; returns the frames it completed. The rate must stay the same
+   * for the whole stream: a change throws (create a new stream instead).
+   */
+  push(chunk: Float32Array, sampleRate: number): StreamFrame[];
+  /** Ends the stream and returns the pending frames; later pushes throw. */
+  flush(): StreamFrame[];
+  dispose(): void;
+}
+
+export declare class Synthesizer {
+  readonly fps: number;
+  readonly paramCount: number;
+  readonly landmarkCount: number;
+  /** Provenance metadata of the model (training clips, attribution). */
+  readonly info: Record<string, string>;
+  /** Offline synthesis of a whole mono recording (8-96 kHz). */
+  synthesize(pcm: Float32Array, sampleRate: number, options?: SynthesizeOptions): SynthesisResult;
+  stream(options?: StreamOptions): SynthStream;
+  appearance(): Appearance;
+  /** The AAM's own texture of `params`: RGB (0..255) at each texture pixel, pixels[k] = y*width + x. */
+  textureFromParams(params: Float32Array): { rgb: Float32Array; pixels: Int32Array };
+  /** Frees the model and its streams; later calls throw. */
+  dispose(): void;
+}
+
+export function createSynthesizer(options?: CreateOptions): Promise<Synthesizer>;

@@ -1,0 +1,282 @@
+// mouthpiece: speech -> photo-real face parameters, in the browser (main thread,
+// Worker, AudioWorklet) and in Node. A thin layer over the WebAssembly core
+// (web/dist, bindings in src/wasm): argument checks, model loading, and plain
+// JS results. Nothing runs at import time that an AudioWorklet scope lacks
+// (URL, fetch, TextDecoder, performance): those are only touched when called.
+import { loadCore } from './mouthpiece-core.mjs';
+
+export const FPS = 25;
+// Streaming refinement iterations per frame by default (see tools/bench/bench_synth.mjs
+// for the cost per iteration count); offline synthesis refines with 20.
+export const DEFAULT_STREAM_ITERATIONS = 5;
+export const DEFAULT_OFFLINE_ITERATIONS = 20;
+
+const DEFAULT_MODEL = '../models/grid-s1.mpm';  // relative to this module
+const inNode = typeof process === 'object' && typeof process.versions?.node === 'string';
+
+let defaultCore;  // one core shared by every synthesiser created without core options
+
+function fail(message) {
+  throw new Error(`mouthpiece: ${message}`);
+}
+
+function requireInt(value, name) {
+  if (!Number.isInteger(value) || value < 0) fail(`${name} must be a whole number >= 0, got ${value}`);
+  return value;
+}
+
+function requirePcm(pcm, what) {
+  if (!(pcm instanceof Float32Array)) fail(`${what}: pcm must be a mono Float32Array`);
+}
+
+// The sample rate's range is checked by the core; NaN and non-numbers are
+// caught here, since they would turn into 0 or a TypeError on the way in.
+function requireRate(sampleRate, what) {
+  if (typeof sampleRate !== 'number' || !Number.isFinite(sampleRate) || sampleRate <= 0)
+    fail(`${what}: sampleRate must be a positive number of Hz, got ${sampleRate}`);
+}
+
+// Core options: a compiled `wasmModule` becomes an instantiateWasm hook (the
+// AudioWorklet case: the main thread compiles and posts it); where there is no
+// URL the glue must not try to resolve the .wasm's location itself.
+function coreOptions({ wasmBinary, wasmModule, instantiateWasm, locateFile }) {
+  const options = {};
+  if (wasmBinary) options.wasmBinary = wasmBinary;
+  if (instantiateWasm) options.instantiateWasm = instantiateWasm;
+  if (wasmModule) {
+    options.instantiateWasm = (imports, receive) => {
+      WebAssembly.instantiate(wasmModule, imports).then((instance) => receive(instance));
+      return {};
+    };
+  }
+  if (locateFile) options.locateFile = locateFile;
+  else if (typeof URL === 'undefined') options.locateFile = (p) => p;
+  return options;
+}
+
+const CORE_OPTIONS = ['wasmBinary', 'wasmModule', 'instantiateWasm', 'locateFile'];
+
+function getCore(options) {
+  if (CORE_OPTIONS.some((k) => options[k])) return loadCore(coreOptions(options));
+  defaultCore ??= loadCore(coreOptions(options)).catch((e) => {
+    defaultCore = undefined;  // let a later call retry
+    throw e;
+  });
+  return defaultCore;
+}
+
+async function readLocal(location) {
+  const { readFile } = await import('node:fs/promises');
+  return readFile(location);
+}
+
+// Model bytes from a Uint8Array, an ArrayBuffer or a URL string (fetched; in
+// Node also a file path or file: URL); undefined means the bundled model.
+async function modelBytes(model) {
+  if (model instanceof Uint8Array) return model;
+  if (model instanceof ArrayBuffer) return new Uint8Array(model);
+  if (model === undefined) {
+    if (typeof URL === 'undefined')
+      fail('no URL support in this scope (an AudioWorklet?): pass the model bytes as { model: Uint8Array }');
+    const url = new URL(DEFAULT_MODEL, import.meta.url);
+    return new Uint8Array(inNode ? await readLocal(url) : await fetchBytes(url.href));
+  }
+  if (typeof model === 'string' || model instanceof URL) {
+    const text = String(model);
+    if (inNode && !/^https?:/i.test(text)) return new Uint8Array(await readLocal(text.startsWith('file:') ? new URL(text) : text));
+    return new Uint8Array(await fetchBytes(text));
+  }
+  return fail('options.model must be a Uint8Array, an ArrayBuffer or a URL string');
+}
+
+async function fetchBytes(url) {
+  if (typeof fetch !== 'function') fail(`cannot fetch ${url} in this scope: pass the model bytes as { model: Uint8Array }`);
+  const response = await fetch(url);
+  if (!response.ok) fail(`fetching the model ${url} failed: HTTP ${response.status}`);
+  return response.arrayBuffer();
+}
+
+/**
+ * Loads the core and a model. Options: `model` (Uint8Array | ArrayBuffer | URL
+ * string; default the bundled GRID s1 model), and for scopes that cannot fetch
+ * the .wasm: `wasmBinary` (bytes), `wasmModule` (a compiled WebAssembly.Module),
+ * `instantiateWasm`, `locateFile` (Emscripten options).
+ */
+export async function createSynthesizer(options = {}) {
+  const [core, bytes] = await Promise.all([getCore(options), modelBytes(options.model)]);
+  return new Synthesizer(core, new core.Model(bytes));
+}
+
+export class Synthesizer {
+  #core;
+  #model;
+  #streams = new Set();
+
+  constructor(core, model) {
+    this.#core = core;
+    this.#model = model;
+    this.fps = model.fps;
+    this.paramCount = model.paramCount;
+    this.landmarkCount = model.landmarkCount;
+  }
+
+  #live(what) {
+    if (!this.#model) fail(`${what}: the synthesiser has been disposed`);
+    return this.#model;
+  }
+
+  /** Provenance of the model (training data, attribution). */
+  get info() {
+    return this.#live('info').info();
+  }
+
+  /**
+   * Offline synthesis of a whole mono recording at any rate in 8-96 kHz:
+   * `{ fps, frames, params, landmarks, variance }`, params frames x paramCount
+   * and landmarks frames x 2*landmarkCount (x0, y0, ... in video pixels), row-major.
+   */
+  synthesize(pcm, sampleRate, { init = 'bc', iterations = DEFAULT_OFFLINE_ITERATIONS } = {}) {
+    const model = this.#live('synthesize');
+    requirePcm(pcm, 'synthesize');
+    requireRate(sampleRate, 'synthesize');
+    if (init !== 'bc' && init !== 'hmm') fail(`synthesize: init must be 'bc' or 'hmm', got ${init}`);
+    requireInt(iterations, 'synthesize: iterations');
+    const r = model.synthesize(pcm, sampleRate, init, iterations);
+    return { fps: this.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
+  }
+
+  /**
+   * A live stream: `lookahead` frames of future audio refine each frame (0:
+   * back-constraint only), `iterations` refinement steps per frame.
+   */
+  stream({ lookahead = 2, iterations = DEFAULT_STREAM_ITERATIONS } = {}) {
+    const model = this.#live('stream');
+    const stream = new SynthStream(this.#core, model, requireInt(lookahead, 'stream: lookahead'),
+                                   requireInt(iterations, 'stream: iterations'), (s) => this.#streams.delete(s));
+    this.#streams.add(stream);
+    return stream;
+  }
+
+  /** The AAM's data for a GPU renderer (see index.d.ts, Appearance). */
+  appearance() {
+    return this.#live('appearance').appearance();
+  }
+
+  /** The AAM's texture of `params` (the CPU reference), RGB over the texture pixels. */
+  textureFromParams(params) {
+    return this.#live('textureFromParams').textureFromParams(params);
+  }
+
+  /** Frees the model and every stream made from it; later calls throw. */
+  dispose() {
+    for (const s of [...this.#streams]) s.dispose();
+    this.#model?.delete();
+    this.#model = null;
+  }
+}
+
+export class SynthStream {
+  #core;
+  #model;
+  #stream = null;
+  #sampleRate = null;
+  #state = 'open';  // 'open' | 'flushed' | 'failed' | 'disposed'
+  #failure = '';
+  #onDispose;
+
+  constructor(core, model, lookahead, iterations, onDispose) {
+    this.#core = core;
+    this.#model = model;
+    this.lookahead = lookahead;
+    this.iterations = iterations;
+    this.#onDispose = onDispose;
+    // Probed on a throwaway stream so it is known before the first push
+    // (which fixes the sample rate); the value does not depend on the rate.
+    const probe = new core.SynthStream(model, 16000, lookahead, iterations);
+    this.latencyFrames = probe.latencyFrames;
+    probe.delete();
+  }
+
+  /**
+   * Milliseconds of audio after the start of a frame's own 40 ms that must
+   * arrive before that frame comes out (its frame, the back-constraint's
+   * context and the look-ahead; the resampler adds a few samples).
+   */
+  get latencyMs() {
+    return ((this.latencyFrames + 1) * 1000) / FPS;
+  }
+
+  /** The rate fixed by the first push, or null before it. */
+  get sampleRate() {
+    return this.#sampleRate;
+  }
+
+  #check(what) {
+    if (this.#state === 'disposed') fail(`${what}: the stream has been disposed`);
+    if (this.#state === 'flushed') fail(`${what}: the stream has been flushed; create a new one`);
+    if (this.#state === 'failed') fail(`${what}: the stream failed earlier (${this.#failure}); create a new one`);
+  }
+
+  // Runs a core call; an error there leaves the C++ stream in an unknown
+  // state, so the stream refuses further use.
+  #call(run) {
+    try {
+      return frames(run(), this.#model.paramCount, this.#model.landmarkCount);
+    } catch (e) {
+      this.#state = 'failed';
+      this.#failure = e.message;
+      throw e;
+    }
+  }
+
+  /**
+   * Feeds a chunk of mono PCM (any length) at `sampleRate`, the same for the
+   * whole stream (a change is an Error). Returns the frames it completed:
+   * `[{ index, time, params, landmarks, variance }]`.
+   */
+  push(chunk, sampleRate) {
+    this.#check('push');
+    requirePcm(chunk, 'push');
+    requireRate(sampleRate, 'push');
+    if (this.#sampleRate !== null && sampleRate !== this.#sampleRate)
+      fail(`push: sample rate changed from ${this.#sampleRate} to ${sampleRate} Hz mid-stream; create a new stream`);
+    if (!this.#stream) {
+      this.#stream = new this.#core.SynthStream(this.#model, sampleRate, this.lookahead, this.iterations);
+      this.#sampleRate = sampleRate;
+    }
+    return this.#call(() => this.#stream.push(chunk));
+  }
+
+  /** Ends the stream: returns the frames still pending. Later pushes throw. */
+  flush() {
+    this.#check('flush');
+    const out = this.#stream ? this.#call(() => this.#stream.finish()) : [];
+    this.#state = 'flushed';
+    return out;
+  }
+
+  dispose() {
+    if (this.#state === 'disposed') return;
+    this.#stream?.delete();
+    this.#stream = null;
+    this.#state = 'disposed';
+    this.#onDispose(this);
+  }
+}
+
+// A core batch -> one object per frame (views into the batch's arrays).
+function frames(batch, paramCount, landmarkCount) {
+  const out = new Array(batch.count);
+  const L = 2 * landmarkCount;
+  for (let i = 0; i < batch.count; i++) {
+    const index = batch.first + i;
+    out[i] = {
+      index,
+      time: index / FPS,
+      params: batch.params.subarray(i * paramCount, (i + 1) * paramCount),
+      landmarks: batch.landmarks.subarray(i * L, (i + 1) * L),
+      variance: batch.variance[i],
+    };
+  }
+  return out;
+}
