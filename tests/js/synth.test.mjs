@@ -1,0 +1,215 @@
+// The package's synthesis (WASM) against the native `mouthpiece synth` on
+// held-out GRID clips, offline (both initialisations) and streaming; streaming
+// against offline; and bad input: each a thrown Error, never a hang or a crash.
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+
+import { createSynthesizer } from '../../web/index.mjs';
+import { extractWav, gridS1, maxAbsDiff, modelPath, nativeBin, printRounding, readCsv, readWav, run, tempDir } from './helpers.mjs';
+
+// Held-out clips (models/splits/test.txt), at the recording's rate and at 16 kHz.
+const CLIPS = [{ id: 'bbaz4n', rate: 44100 }, { id: 'bgauzp', rate: 16000 }];
+const LANDMARK_TOL = 0.01;  // px
+// Parameters, as a fraction of each parameter's largest magnitude in the clip.
+// Not absolute: they reach several hundred (texture units), where one float32
+// step is 6e-5, and the float32 audio front end rounds differently natively
+// (SSE2) and in WASM (SIMD128); seen: 1e-5, and 2e-5 px on the landmarks.
+const PARAM_TOL = 1e-4;
+
+let tmp, synth;
+const audio = {};  // id -> { file, sampleRate, samples }
+before(async () => {
+  tmp = tempDir();
+  for (const { id, rate } of CLIPS) {
+    const file = extractWav(gridS1(id), rate, path.join(tmp.dir, `${id}.wav`));
+    audio[id] = { file, ...readWav(file) };
+  }
+  synth = await createSynthesizer({ model: readFileSync(modelPath) });
+});
+after(() => {
+  synth?.dispose();
+  tmp?.remove();
+});
+
+// The native CLI's result for the same audio: { params, landmarks } as flat
+// Float64Arrays (CSV rows without the frame column) and the frame count.
+function nativeSynth(id, args) {
+  const tag = `${id}-${args.join('_')}`;
+  const params = path.join(tmp.dir, `${tag}-params.csv`), landmarks = path.join(tmp.dir, `${tag}-lm.csv`);
+  run(nativeBin(), ['synth', modelPath, audio[id].file, '--params', params, '--landmarks', landmarks, ...args]);
+  const flat = (file) => {
+    const { rows } = readCsv(file);
+    const fields = rows.flatMap((r) => r.slice(1));
+    return { frames: rows.length, data: Float64Array.from(fields, Number), rounding: Float64Array.from(fields, printRounding) };
+  };
+  const p = flat(params), l = flat(landmarks);
+  assert.equal(p.frames, l.frames);
+  return { frames: p.frames, params: p.data, landmarks: l.data, paramsRounding: p.rounding, landmarksRounding: l.rounding };
+}
+
+// Differences beyond the CSV's own print rounding (the CLI prints parameters with 7 significant digits).
+function assertClose(wasm, native, what) {
+  assert.equal(wasm.frames, native.frames, `${what}: frame count`);
+  const dl = maxAbsDiff(wasm.landmarks, native.landmarks, native.landmarksRounding);
+  assert.ok(dl < LANDMARK_TOL, `${what}: max landmark difference ${dl} px`);
+  const P = wasm.params.length / wasm.frames;
+  const scale = new Float64Array(P);
+  native.params.forEach((v, i) => { scale[i % P] = Math.max(scale[i % P], Math.abs(v)); });
+  let dp = 0;
+  native.params.forEach((v, i) => {
+    dp = Math.max(dp, (Math.abs(wasm.params[i] - v) - native.paramsRounding[i]) / scale[i % P]);
+  });
+  assert.ok(dp < PARAM_TOL, `${what}: max parameter difference ${dp} of the parameter's magnitude`);
+}
+
+// Chunk sizes from 1 sample to 1 s, including the AudioWorklet quantum (128).
+function* unevenChunks(samples) {
+  const sizes = [128, 1, 4000, 333, 128, 17, 44100, 160, 400, 2047];
+  let at = 0;
+  for (let i = 0; at < samples.length; i++) {
+    const n = sizes[i % sizes.length];
+    yield samples.subarray(at, at + n);
+    at += n;
+  }
+}
+
+// Streams a whole recording; returns the frames joined like an offline result.
+function streamAll(stream, { samples, sampleRate }, chunks = unevenChunks(samples)) {
+  const out = [];
+  for (const chunk of chunks) out.push(...stream.push(chunk, sampleRate));
+  out.push(...stream.flush());
+  out.forEach((f, i) => assert.equal(f.index, i, 'frames come out in order, once each'));
+  const join = (key) => Float32Array.from(out.flatMap((f) => [...f[key]]));
+  return { frames: out.length, params: join('params'), landmarks: join('landmarks'), variance: Float32Array.from(out, (f) => f.variance) };
+}
+
+for (const { id, rate } of CLIPS) {
+  for (const init of ['bc', 'hmm']) {
+    test(`offline synthesis (${init}) of ${id} at ${rate} Hz equals the native CLI's`, () => {
+      const out = synth.synthesize(audio[id].samples, audio[id].sampleRate, { init });
+      assert.equal(out.fps, 25);
+      assert.equal(out.params.length, out.frames * synth.paramCount);
+      assert.equal(out.landmarks.length, out.frames * 2 * synth.landmarkCount);
+      assert.equal(out.variance.length, out.frames);
+      // A 3 s GRID sentence: 75 video frames.
+      assert.ok(Math.abs(out.frames - 75) <= 2, `${out.frames} frames`);
+      assertClose(out, nativeSynth(id, ['--init', init]), `${id} ${init}`);
+    });
+  }
+}
+
+test('streaming synthesis in uneven chunks equals the native streaming CLI', () => {
+  const { id } = CLIPS[0];
+  for (const [lookahead, iterations] of [[0, 0], [2, 20]]) {
+    const stream = synth.stream({ lookahead, iterations });
+    const got = streamAll(stream, audio[id]);
+    stream.dispose();
+    assertClose(got, nativeSynth(id, ['--lookahead', String(lookahead), '--iterations', String(iterations)]),
+                `${id} lookahead ${lookahead}, ${iterations} iterations`);
+  }
+});
+
+test('a look-ahead covering the utterance gives exactly offline synthesis', () => {
+  const { id } = CLIPS[1];
+  const offline = synth.synthesize(audio[id].samples, audio[id].sampleRate, { iterations: 10 });
+  const stream = synth.stream({ lookahead: offline.frames + 5, iterations: 10 });
+  const got = streamAll(stream, audio[id]);
+  assert.deepEqual(got.params, offline.params);
+  assert.deepEqual(got.landmarks, offline.landmarks);
+  assert.deepEqual(got.variance, offline.variance);
+});
+
+test('a stream emits each frame as soon as its look-ahead has arrived', () => {
+  const { samples, sampleRate } = audio[CLIPS[0].id];
+  const frameSamples = sampleRate / 25;
+  for (const lookahead of [0, 2]) {
+    const stream = synth.stream({ lookahead, iterations: 3 });
+    assert.equal(stream.latencyMs, (stream.latencyFrames + 1) * 40);
+    assert.ok(stream.latencyFrames >= lookahead);
+    let pushed = 0, emitted = 0;
+    for (let at = 0; at < samples.length; at += 128) {
+      const chunk = samples.subarray(at, at + 128);
+      emitted += stream.push(chunk, sampleRate).length;
+      pushed += chunk.length;
+      // Frame t needs the audio up to the end of frame t + latencyFrames, plus
+      // the resampler's few samples of look-ahead (under one 128-sample quantum).
+      const due = Math.floor((pushed - 128) / frameSamples) - stream.latencyFrames;
+      const possible = Math.floor(pushed / frameSamples) - stream.latencyFrames;
+      assert.ok(emitted >= due && emitted <= Math.max(0, possible),
+                `lookahead ${lookahead}: ${emitted} frames out after ${pushed} samples (due ${due}, possible ${possible})`);
+    }
+    stream.dispose();
+  }
+});
+
+test('bad model bytes are a clear Error', async () => {
+  const bytes = readFileSync(modelPath);
+  const cases = [
+    [new Uint8Array(0), /wrong magic/],
+    [bytes.subarray(0, 1000), /truncated/],
+    [(() => { const b = Uint8Array.from(bytes); b[b.length >> 1] ^= 0xff; return b; })(), /checksum/],
+  ];
+  for (const [model, message] of cases) await assert.rejects(createSynthesizer({ model }), message);
+  await assert.rejects(createSynthesizer({ model: [1, 2, 3] }), /options.model must be/);
+  await assert.rejects(createSynthesizer({ model: path.join(tmp.dir, 'missing.mpm') }), /ENOENT/);
+});
+
+test('bad PCM and sample rates are clear Errors, and the synthesiser still works after them', () => {
+  const { samples, sampleRate } = audio[CLIPS[1].id];
+  const nan = samples.slice(0, 16000);
+  nan[1234] = NaN;
+  assert.throws(() => synth.synthesize(new Float32Array(0), 16000), /audio too short/);
+  assert.throws(() => synth.synthesize(new Float32Array(100), 16000), /audio too short/);
+  assert.throws(() => synth.synthesize(nan, 16000), /sample 1234 is NaN/);
+  assert.throws(() => synth.synthesize([0, 1, 2], 16000), /pcm must be a mono Float32Array/);
+  assert.throws(() => synth.synthesize(samples, sampleRate, { init: 'viterbi' }), /init must be 'bc' or 'hmm'/);
+  assert.throws(() => synth.synthesize(samples, sampleRate, { iterations: -1 }), /iterations must be a whole number/);
+  for (const rate of [0, -1, NaN, Infinity, '16000']) {
+    assert.throws(() => synth.synthesize(samples, rate), /sampleRate must be a positive number/, `rate ${rate}`);
+  }
+  for (const rate of [1, 1e9]) assert.throws(() => synth.synthesize(samples, rate), /sample rate .* outside the supported range/);
+
+  const stream = synth.stream();
+  for (const rate of [0, -1, NaN]) assert.throws(() => stream.push(samples.subarray(0, 128), rate), /sampleRate must be/);
+  assert.throws(() => stream.push(samples.subarray(0, 128), 1e9), /outside the supported range/);
+  // A rejected first push does not start the stream: the rate is still free.
+  assert.deepEqual(stream.push(samples.subarray(0, 128), 16000), []);
+  assert.equal(stream.sampleRate, 16000);
+  stream.dispose();
+
+  const changed = synth.stream();
+  changed.push(samples.subarray(0, 128), 16000);
+  assert.throws(() => changed.push(samples.subarray(0, 128), 44100), /sample rate changed from 16000 to 44100 Hz/);
+  changed.dispose();
+
+  const withNan = synth.stream();
+  assert.throws(() => withNan.push(nan, 16000), /NaN/);
+  assert.throws(() => withNan.flush(), /failed earlier/);
+  withNan.dispose();
+
+  for (const bad of [{ lookahead: -1 }, { lookahead: 1.5 }, { iterations: NaN }])
+    assert.throws(() => synth.stream(bad), /must be a whole number >= 0/);
+
+  const flushed = synth.stream();
+  flushed.push(samples, sampleRate);
+  flushed.flush();
+  assert.throws(() => flushed.push(samples, sampleRate), /has been flushed/);
+  flushed.dispose();
+  assert.throws(() => flushed.push(samples, sampleRate), /has been disposed/);
+
+  assert.ok(synth.synthesize(samples, sampleRate, { iterations: 0 }).frames > 0);
+});
+
+test('a disposed synthesiser and its streams throw clear Errors', async () => {
+  const own = await createSynthesizer({ model: readFileSync(modelPath) });
+  const stream = own.stream();
+  own.dispose();
+  const pcm = new Float32Array(16000);
+  assert.throws(() => own.synthesize(pcm, 16000), /synthesize: the synthesiser has been disposed/);
+  assert.throws(() => own.stream(), /disposed/);
+  assert.throws(() => own.appearance(), /disposed/);
+  assert.throws(() => stream.push(pcm, 16000), /push: the stream has been disposed/);
+  own.dispose();  // twice is harmless
+});
