@@ -91,10 +91,22 @@ AamModel trainFromCorpus(const io::Corpus& corpus, const std::vector<std::string
             trainer.warp().sample(frames[picked[c][k]], landmarksAt(*clips[c], picked[c][k]), g.data());
             textures.row(firstRow[c] + k) = g.transpose();  // rows are disjoint per clip
         }
-        if (c % bgStride == 0) backgrounds[c / bgStride] = frames[frames.size() / 2];
+        if (c % bgStride == 0) {
+            // The detected frame nearest the middle, brought to the reference pose so that
+            // the median keeps the head sharp although it sits differently in each clip.
+            const Eigen::Index mid = clips[c]->frames() / 2;
+            for (Eigen::Index d = 0; d <= mid; ++d)
+                for (Eigen::Index t : {mid - d, mid + d})
+                    if (t >= 0 && t < clips[c]->frames() && backgrounds[c / bgStride].empty() &&
+                        detectedAt(*clips[c], t))
+                        backgrounds[c / bgStride] = warpBySimilarity(
+                            frames[t], alignSimilarity(trainer.meanShape(), landmarksAt(*clips[c], t)));
+        }
         progress.advance();
     });
     progress.finish();
+    backgrounds.erase(std::remove_if(backgrounds.begin(), backgrounds.end(), [](const Image& im) { return im.empty(); }),
+                      backgrounds.end());
     return trainer.build(textures, pickedShapes, medianImage(backgrounds));
 }
 

@@ -70,6 +70,15 @@ Image tile(const std::vector<Image>& images, int columns) {
     return out;
 }
 
+Image crop(const Image& img, int x, int y, int w, int h) {
+    const int x0 = std::max(0, x), y0 = std::max(0, y);
+    const int x1 = std::min(img.width, x + w), y1 = std::min(img.height, y + h);
+    if (x1 <= x0 || y1 <= y0) throw std::invalid_argument("crop: the region lies outside the image");
+    Image out(x1 - x0, y1 - y0);
+    for (int r = y0; r < y1; ++r) std::copy_n(img.pixel(x0, r), 3 * out.width, out.pixel(0, r - y0));
+    return out;
+}
+
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
     requireSize(b, a.width, a.height, "psnr: second image");
     const size_t n = size_t(a.width) * a.height;

@@ -28,6 +28,9 @@ Image decodeImage(const uint8_t* data, size_t size);
 // a last partial row is padded black)..
 Image tile(const std::vector<Image>& images, int columns);
 
+// The w x h region at (x, y), clipped to the image. Throws if nothing is left.
+Image crop(const Image& img, int x, int y, int w, int h);
+
 // Peak signal-to-noise ratio (dB, peak 255) of b against a over the pixels where
 // mask != 0 (all pixels when mask is empty). Throws for mismatched sizes or an empty mask.
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});

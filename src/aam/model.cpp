@@ -95,16 +95,16 @@ FrameParams AamModel::project(const Shape& landmarks, const Image& frame) const 
     return f;
 }
 
-void AamModel::renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage) const {
+void AamModel::renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage, bool feather) const {
     requireSize(target, p_.frameWidth, p_.frameHeight, "AamModel::renderOver: the target image");
     Eigen::VectorXf texture = textureFromParams(f.params);
     applyPhotometric(f.light, texture.data(), p_.warp.pixelCount());
-    p_.warp.render(texture.data(), framedShape(f), target, coverage);
+    p_.warp.render(texture.data(), framedShape(f), target, coverage, feather);
 }
 
 Image AamModel::render(const Eigen::VectorXf& c) const {
     Image out = p_.background;
-    renderOver(FrameParams{c, Similarity{}, Photometric{}}, out);
+    renderOver(FrameParams{c, Similarity{}, Photometric{}}, out, nullptr, /*feather=*/true);
     return out;
 }
 

@@ -95,9 +95,10 @@ public:
     Eigen::VectorXf paramsFrom(const Shape& referenceShape, const Eigen::VectorXf& normalisedTexture) const;
 
     // CPU reference renderer: the face of `f` drawn over `target` (a video frame).
-    // `coverage`, if given, marks the pixels drawn.
-    void renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage = nullptr) const;
-    // The face at the reference pose and neutral lighting over the background.
+    // `coverage`, if given, marks the pixels drawn; `feather` fades the mesh border in.
+    void renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage = nullptr,
+                    bool feather = false) const;
+    // The face at the reference pose and neutral lighting over the background (feathered).
     Image render(const Eigen::VectorXf& c) const;
 
     // Arrays and metadata under `prefix` (e.g. "aam/"), so a full model file can hold them.

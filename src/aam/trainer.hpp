@@ -11,7 +11,7 @@ namespace mp::aam {
 
 struct TrainingOptions {
     double shapeVariance = 0.95, textureVariance = 0.95, combinedVariance = 0.95;  // fractions kept
-    int textureWidth = 80;  // width of the face in the texture frame, pixels
+    int textureWidth = 64;  // width of the face in the texture frame, pixels (see README: size vs PSNR)
     int basisBits = 8;      // quantisation of the saved texture basis
 };
 
@@ -24,6 +24,7 @@ public:
 
     const PiecewiseAffineWarp& warp() const { return warp_; }
     const Pca& shapePca() const { return shapePca_; }
+    const Shape& meanShape() const { return shapePca_.mean; }  // video pixels at the reference pose
     const Similarity& referencePose() const { return referencePose_; }
     int procrustesIterations() const { return procrustesIterations_; }
 

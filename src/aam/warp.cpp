@@ -40,6 +40,19 @@ void bilinear(const Image& img, float x, float y, float out[3]) {
 
 }  // namespace
 
+Image warpBySimilarity(const Image& src, const Similarity& outToSrc) {
+    if (src.empty()) throw std::invalid_argument("warpBySimilarity: empty image");
+    Image out(src.width, src.height);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            float xy[2] = {float(x), float(y)}, rgb[3];
+            outToSrc.applyInPlace(xy, 1);
+            bilinear(src, xy[0], xy[1], rgb);
+            for (int k = 0; k < 3; ++k) out.pixel(x, y)[k] = uint8_t(std::clamp(std::lround(rgb[k]), 0L, 255L));
+        }
+    return out;
+}
+
 PiecewiseAffineWarp::PiecewiseAffineWarp(Shape frameShape, std::vector<Triangle> triangles, int width, int height)
     : frameShape_(std::move(frameShape)), triangles_(std::move(triangles)), width_(width), height_(height) {
     if (width <= 0 || height <= 0) throw std::invalid_argument("PiecewiseAffineWarp: empty texture raster");
@@ -84,6 +97,28 @@ PiecewiseAffineWarp::PiecewiseAffineWarp(Shape frameShape, std::vector<Triangle>
     pixels_.swap(px);
     pixelTriangle_.swap(tri);
     bary_.swap(bc);
+    // Feather weights from the (chessboard) distance to the outside, by repeated erosion.
+    alpha_.assign(pixels_.size(), 1.f);
+    std::vector<uint8_t> in(size_t(width) * height, 0);
+    for (int p : pixels_) in[p] = 1;
+    for (int ring = 1; ring <= kFeather; ++ring) {
+        std::vector<uint8_t> next = in;
+        for (size_t i = 0; i < pixels_.size(); ++i) {
+            const int p = pixels_[i], x = p % width, y = p / width;
+            if (!in[p]) continue;
+            bool edge = false;
+            for (int dy = -1; dy <= 1 && !edge; ++dy)
+                for (int dx = -1; dx <= 1 && !edge; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    edge = nx < 0 || ny < 0 || nx >= width || ny >= height || !in[size_t(ny) * width + nx];
+                }
+            if (edge) {
+                alpha_[i] = float(ring) / float(kFeather + 1);
+                next[p] = 0;
+            }
+        }
+        in.swap(next);
+    }
 }
 
 void PiecewiseAffineWarp::sample(const Image& image, const Shape& shape, float* texture) const {
@@ -101,7 +136,7 @@ void PiecewiseAffineWarp::sample(const Image& image, const Shape& shape, float* 
 }
 
 void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image& image,
-                                 std::vector<uint8_t>* coverage) const {
+                                 std::vector<uint8_t>* coverage, bool feather) const {
     if (shape.size() != frameShape_.size())
         throw std::invalid_argument("PiecewiseAffineWarp::render: shape has " + std::to_string(shape.size() / 2) +
                                     " points, the mesh " + std::to_string(frameShape_.size() / 2));
@@ -125,7 +160,7 @@ void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image
                                 l[2] * frameShape_[2 * t[2] + 1];
                 const int iu = int(std::floor(u)), iv = int(std::floor(v));
                 const float fu = u - iu, fv = v - iv;
-                float acc[3] = {0, 0, 0}, wsum = 0;
+                float acc[3] = {0, 0, 0}, wsum = 0, alpha = 0;
                 for (int dy = 0; dy < 2; ++dy)
                     for (int dx = 0; dx < 2; ++dx) {
                         const int px = iu + dx, py = iv + dy;
@@ -134,11 +169,14 @@ void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image
                         if (idx < 0) continue;
                         const float w = (dx ? fu : 1 - fu) * (dy ? fv : 1 - fv);
                         for (int k = 0; k < 3; ++k) acc[k] += w * texture[3 * idx + k];
+                        alpha += w * alpha_[idx];
                         wsum += w;
                     }
                 if (wsum < 1e-6f) continue;
                 uint8_t* p = image.pixel(x, y);
-                for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::clamp(std::lround(acc[k] / wsum), 0L, 255L));
+                const float a = feather ? alpha / wsum : 1.f;
+                for (int k = 0; k < 3; ++k)
+                    p[k] = uint8_t(std::clamp(std::lround(a * acc[k] / wsum + (1 - a) * p[k]), 0L, 255L));
                 if (coverage) (*coverage)[size_t(y) * image.width + x] = 1;
             }
     }

@@ -11,6 +11,10 @@
 
 namespace mp::aam {
 
+// The image resampled so that output pixel p shows src at outToSrc(p) (bilinear,
+// clamped at the border): e.g. a frame brought to the reference pose.
+Image warpBySimilarity(const Image& src, const Similarity& outToSrc);
+
 class PiecewiseAffineWarp {
 public:
     PiecewiseAffineWarp() = default;
@@ -32,7 +36,12 @@ public:
 
     // Texture -> image: draws the texture warped onto `shape` over `image` (only the
     // pixels inside the mesh change). `coverage`, if given, is set to 1 where drawn.
-    void render(const float* texture, const Shape& shape, Image& image, std::vector<uint8_t>* coverage = nullptr) const;
+    // With `feather`, the outermost kFeather texture pixels fade into the image so the
+    // mesh border (where face meets background) leaves no seam.
+    void render(const float* texture, const Shape& shape, Image& image, std::vector<uint8_t>* coverage = nullptr,
+                bool feather = false) const;
+
+    static constexpr int kFeather = 3;
 
 private:
     Shape frameShape_;
@@ -41,6 +50,7 @@ private:
     std::vector<int> pixels_, pixelTriangle_;
     std::vector<float> bary_;         // 3 per texture pixel
     std::vector<int> rasterIndex_;    // width*height: texture pixel index or -1
+    std::vector<float> alpha_;        // per texture pixel: 1 inside, fading over the border
 };
 
 }  // namespace mp::aam

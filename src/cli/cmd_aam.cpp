@@ -66,7 +66,7 @@ int train(int argc, char** argv) {
     args.option("shape-variance", "F", "override --variance for the shape PCA");
     args.option("texture-variance", "F", "override --variance for the texture PCA");
     args.option("combined-variance", "F", "override --variance for the combined PCA");
-    args.option("texture-size", "W", "face width in the texture frame, pixels", "80");
+    args.option("texture-size", "W", "face width in the texture frame, pixels", "64");
     args.option("texture-frames", "N", "frames sampled for the texture and combined PCA", "3000");
     args.option("basis-bits", "B", "quantisation of the saved texture basis: 8 or 16", "8");
     if (!args.parse(argc, argv)) return 0;
@@ -211,6 +211,7 @@ int grid(int argc, char** argv) {
     args.option("clip", "ID", "clip to show");
     args.option("frames", "N", "frames, evenly spread over the clip", "6");
     args.option("output", "OUT.png", "where to write the grid", std::nullopt, 'o');
+    args.flag("full", "whole frames instead of the face region");
     if (!args.parse(argc, argv)) return 0;
     if (!args.has("clip") || !args.has("output")) throw UsageError("needs --clip ID and -o OUT.png");
     const aam::AamModel model = aam::AamModel::load(args.get("MODEL"));
@@ -234,9 +235,14 @@ int grid(int argc, char** argv) {
         model.renderOver(fitter.fit(frames[t], lm).frame, fitted.back());
     }
     if (real.empty()) throw std::runtime_error("clip '" + clip->id + "' has no usable frame");
-    std::vector<aam::Image> all = real;
-    all.insert(all.end(), projected.begin(), projected.end());
-    all.insert(all.end(), fitted.begin(), fitted.end());
+    // Cropped to the face at the reference pose (with a margin) so the detail shows.
+    const auto pts = Eigen::Map<const Eigen::Matrix2Xf>(model.meanShape().data(), 2, model.pointCount());
+    const Eigen::Vector2f lo = pts.rowwise().minCoeff(), hi = pts.rowwise().maxCoeff(), size = hi - lo;
+    const int x = int(lo.x() - 0.3f * size.x()), y = int(lo.y() - 0.3f * size.y());
+    const int w = int(1.6f * size.x()), h = int(1.6f * size.y());
+    std::vector<aam::Image> all;
+    for (const auto* row : {&real, &projected, &fitted})
+        for (const auto& im : *row) all.push_back(args.flagSet("full") ? im : aam::crop(im, x, y, w, h));
     writePng(args.get("output"), aam::tile(all, int(real.size())));
     std::fprintf(stderr, "%zu frames of %s -> %s\n", real.size(), clip->id.c_str(), args.get("output").c_str());
     return 0;
