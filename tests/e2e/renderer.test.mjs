@@ -4,9 +4,10 @@
 // the background, on WebGL2 and on the WebGL1 path, and the drawing buffer
 // must follow CSS size x devicePixelRatio.
 import assert from 'node:assert/strict';
+import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { launch, serve } from './helpers.mjs';
+import { extractWav, gridS1, launch, readWav, serve, tempDir } from './helpers.mjs';
 
 let server, browser;
 before(async () => {
@@ -111,4 +112,48 @@ test('the drawing buffer is CSS size x devicePixelRatio, the face keeps its aspe
   assert.equal(r.vp.height, 200);
   assert.ok(Math.abs(r.vp.width / r.vp.height - 360 / 288) < 0.01, `aspect ${r.vp.width}/${r.vp.height}`);
   await context.close();
+});
+
+// The real model: the GPU's texture for synthesised parameters against the
+// core's own CPU texture (AamModel::textureFromParams through the bindings).
+test('real model: GPU texture = the core\'s textureFromParams for synthesised frames', async () => {
+  const tmp = tempDir();
+  try {
+    const pcm = readWav(extractWav(gridS1('bbaz4n'), 16000, path.join(tmp.dir, 'clip.wav'))).samples;
+    const page = await browser.newPage();
+    await page.goto(`${server.url}/web/demo/embed.html`);
+    const r = await page.evaluate(async ([origin, samples]) => {
+      const { createSynthesizer } = await import(`${origin}/web/index.mjs`);
+      const { FaceRenderer } = await import(`${origin}/web/renderer.mjs`);
+      const synth = await createSynthesizer({ model: `${origin}/models/grid-s1.mpm` });
+      const a = synth.appearance();
+      const out = synth.synthesize(Float32Array.from(samples), 16000);
+      const canvas = document.createElement('canvas');
+      canvas.style.cssText = 'width:360px;height:288px;display:block';
+      document.body.append(canvas);
+      const renderer = new FaceRenderer(canvas, a);
+      const P = a.paramCount, L = 2 * a.pointCount;
+      let worst = 0, inside = 0;
+      for (const f of [10, 35, 60]) {
+        const params = out.params.subarray(f * P, (f + 1) * P);
+        renderer.draw(params, out.landmarks.subarray(f * L, (f + 1) * L));
+        const gpu = renderer.readTexture();
+        const { rgb, pixels } = synth.textureFromParams(params);  // RGB at raster index pixels[k]
+        pixels.forEach((raster, k) => {
+          inside++;
+          for (let c = 0; c < 3; c++) {
+            const want = Math.round(Math.min(255, Math.max(0, rgb[3 * k + c])));
+            worst = Math.max(worst, Math.abs(gpu[4 * raster + c] - want));
+          }
+        });
+      }
+      synth.dispose();
+      return { worst, inside };
+    }, [server.url, Array.from(pcm)]);
+    assert.ok(r.inside > 1000, `${r.inside} texels inside the mesh`);
+    assert.ok(r.worst <= 1, `GPU texture differs from the core's by ${r.worst} levels`);
+    await page.close();
+  } finally {
+    tmp.remove();
+  }
 });

@@ -1,0 +1,196 @@
+// The demo page in headless Chromium, driven by a fake microphone playing
+// held-out GRID sentences with pauses between them (?autostart=mic): the face
+// must open its mouth in words and close it in pauses, the canvas must change
+// in the mouth region, nothing may log an error; and a refused microphone, no
+// WebGL and a missing model must each show a plain-language message.
+import assert from 'node:assert/strict';
+import { writeFileSync } from 'node:fs';
+import { after, before, test } from 'node:test';
+
+import { fitViewport } from '../../web/renderer.mjs';
+import { mouthBox, mouthOpening } from '../../web/face-metrics.mjs';
+import { artifact, collectErrors, launch, pearson, serve, speechWithPauses, tempDir } from './helpers.mjs';
+
+const MAX_LAG_FRAMES = 7;  // 280 ms at 25 Hz, within the 300 ms allowed
+
+// Records every `frame` event of the page (capture phase on window sees the element's events).
+function recordFrames() {
+  window.__frames = [];
+  window.addEventListener('frame', (e) => {
+    const { index, time, landmarks, variance, level } = e.detail;
+    window.__frames.push({ index, time, level, variance, landmarks: Array.from(landmarks) });
+  }, true);
+}
+
+let server, tmp, speech;
+before(async () => {
+  tmp = tempDir();
+  speech = speechWithPauses(tmp.dir);
+  server = await serve();
+});
+after(async () => {
+  await server?.close();
+  tmp?.remove();
+});
+
+// Mean absolute difference of two RGBA images' RGB inside `box` (CSS pixels of the element).
+async function regionChange(page, shotA, shotB, box) {
+  return page.evaluate(async ([a, b, r]) => {
+    const pixels = async (base64) => {
+      const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${base64}`)).blob());
+      const c = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+      c.drawImage(bitmap, 0, 0);
+      return c.getImageData(Math.round(r.x0), Math.round(r.y0), Math.round(r.x1 - r.x0), Math.round(r.y1 - r.y0)).data;
+    };
+    const [pa, pb] = [await pixels(a), await pixels(b)];
+    let sum = 0, n = 0;
+    for (let i = 0; i < pa.length; i += 4) for (let c = 0; c < 3; c++, n++) sum += Math.abs(pa[i + c] - pb[i + c]);
+    return sum / n;
+  }, [shotA.toString('base64'), shotB.toString('base64'), box]);
+}
+
+test('microphone: the mouth follows the speech (opens in words, closes in pauses) and the canvas changes there', async () => {
+  const browser = await launch(['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream',
+    `--use-file-for-fake-audio-capture=${speech.file}`]);
+  try {
+    const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+    const errors = collectErrors(page);
+    await page.addInitScript(recordFrames);
+    await page.goto(`${server.url}/web/demo/?autostart=mic`);
+    const face = page.locator('#face');
+
+    // A full loop of the fake microphone's file plus margin.
+    const wanted = Math.ceil((speech.seconds + 2) * 25);
+    const shots = [];
+    await page.waitForFunction(() => window.__frames.length > 0, null, { timeout: 60000 });
+    while ((await page.evaluate(() => window.__frames.length)) < wanted) {
+      shots.push(await face.screenshot());
+      await page.waitForTimeout(300);
+      if (shots.length > 400) throw new Error('the frames stopped coming');
+    }
+    await page.screenshot({ path: artifact('demo-mic-page.png') });
+    const frames = await page.evaluate(() => window.__frames);
+    writeFileSync(artifact('demo-mic-frames.json'), JSON.stringify(frames));
+
+    // Frames are consecutive and on the 25 Hz clock.
+    frames.forEach((f, i) => {
+      assert.equal(f.index, frames[0].index + i);
+      assert.ok(Math.abs(f.time - f.index / 25) < 1e-9);
+    });
+    // Skip the first second (the synthesiser's normalisation settling).
+    const used = frames.slice(25);
+    const opening = used.map((f) => mouthOpening(f.landmarks));
+    const level = used.map((f) => f.level);
+    const peak = Math.max(...level);
+    assert.ok(peak > 0.01, `the microphone delivered speech (peak RMS ${peak})`);
+    // The envelope: RMS per 40 ms in dB (floor -60 dBFS), as loudness is heard.
+    // (Linear RMS correlates less, ~0.46 on this run's data: a few loud vowels dominate it.)
+    const envelope = level.map((v) => Math.max(-60, 20 * Math.log10(v)));
+
+    let best = { r: -Infinity, lag: 0 };
+    for (let lag = -MAX_LAG_FRAMES; lag <= MAX_LAG_FRAMES; lag++) {
+      // Positive lag: the mouth moves `lag` frames after the sound.
+      const a = [], b = [];
+      for (let i = 0; i < used.length; i++) {
+        const j = i + lag;
+        if (j >= 0 && j < used.length) { a.push(envelope[i]); b.push(opening[j]); }
+      }
+      const r = pearson(a, b);
+      if (r > best.r) best = { r, lag };
+    }
+    console.log(`mouth opening vs audio envelope: r = ${best.r.toFixed(3)} at lag ${best.lag * 40} ms over ${used.length} frames`);
+    assert.ok(best.r >= 0.5, `Pearson r of mouth opening and audio envelope ${best.r.toFixed(3)} < 0.5`);
+
+    const speaking = opening.filter((_, i) => level[i] > 0.25 * peak);
+    const silent = opening.filter((_, i) => level[i] < 0.02 * peak);
+    const mean = (v) => v.reduce((s, x) => s + x, 0) / v.length;
+    assert.ok(silent.length > 25, `pauses were heard (${silent.length} silent frames)`);
+    console.log(`mean mouth opening: speaking ${mean(speaking).toFixed(3)}, pauses ${mean(silent).toFixed(3)}`);
+    assert.ok(mean(speaking) > 1.5 * mean(silent), 'the mouth is more open in words than in pauses');
+
+    // The canvas: the mouth region changes between screenshots, far more than
+    // a corner of the background (which the face never covers).
+    const size = await face.boundingBox();
+    const vp = fitViewport(size.width, size.height, 360, 288);  // CSS pixels at DPR 1
+    const toCss = (b) => ({ x0: vp.x + (b.x0 / 360) * vp.width, x1: vp.x + (b.x1 / 360) * vp.width,
+                            y0: vp.y + (b.y0 / 288) * vp.height, y1: vp.y + (b.y1 / 288) * vp.height });
+    const mouth = toCss(mouthBox(used[0].landmarks, 0.3));
+    const corner = toCss({ x0: 4, y0: 4, x1: 40, y1: 40 });
+    let mouthChange = 0, cornerChange = 0, mostChanged = [0, 0];
+    for (let i = 1; i < shots.length; i++) {
+      const m = await regionChange(page, shots[0], shots[i], mouth);
+      if (m > mouthChange) { mouthChange = m; mostChanged = [0, i]; }
+      cornerChange = Math.max(cornerChange, await regionChange(page, shots[0], shots[i], corner));
+    }
+    writeFileSync(artifact('demo-mic-face-a.png'), shots[mostChanged[0]]);
+    writeFileSync(artifact('demo-mic-face-b.png'), shots[mostChanged[1]]);
+    console.log(`canvas change: mouth region ${mouthChange.toFixed(2)} levels, background corner ${cornerChange.toFixed(2)}`);
+    assert.ok(mouthChange > 4, `the mouth region changed by only ${mouthChange.toFixed(2)} levels`);
+    assert.ok(cornerChange < 1, `the background corner changed by ${cornerChange.toFixed(2)} levels`);
+
+    const latency = await page.locator('#latency').textContent();
+    assert.match(latency, /trails your voice by \d+ ms/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a refused microphone shows a plain-language message', async () => {
+  // A (fake) microphone exists, but without the fake-ui flag nobody grants it.
+  const browser = await launch(['--use-fake-device-for-media-stream']);
+  try {
+    const context = await browser.newContext({ permissions: [] });
+    const page = await context.newPage();
+    await page.goto(`${server.url}/web/demo/?autostart=mic`);
+    const banner = page.locator('#banner');
+    await banner.waitFor({ state: 'visible', timeout: 60000 });
+    assert.match(await banner.textContent(), /Microphone access was refused/);
+    await page.screenshot({ path: artifact('demo-mic-refused.png') });
+  } finally {
+    await browser.close();
+  }
+});
+
+test('without WebGL the page says so', async () => {
+  const browser = await launch(['--disable-3d-apis']);
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${server.url}/web/demo/`);
+    const banner = page.locator('#banner');
+    await banner.waitFor({ state: 'visible', timeout: 60000 });
+    assert.match(await banner.textContent(), /WebGL is not available/);
+    await page.screenshot({ path: artifact('demo-no-webgl.png') });
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a model that fails to load is reported', async () => {
+  const browser = await launch();
+  try {
+    const page = await browser.newPage();
+    await page.route('**/models/grid-s1.mpm', (route) => route.fulfill({ status: 404, body: 'not found' }));
+    await page.goto(`${server.url}/web/demo/`);
+    const banner = page.locator('#banner');
+    await banner.waitFor({ state: 'visible', timeout: 60000 });
+    assert.match(await banner.textContent(), /face model could not be loaded .*HTTP 404/);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the embed page (a script tag and the element) draws the face without errors', async () => {
+  const browser = await launch();
+  try {
+    const page = await browser.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${server.url}/web/demo/embed.html`);
+    await page.evaluate(() => document.querySelector('mouthpiece-face').face.ready);
+    await page.waitForTimeout(500);
+    await page.locator('mouthpiece-face').screenshot({ path: artifact('embed.png') });
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
