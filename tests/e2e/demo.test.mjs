@@ -33,7 +33,8 @@ after(async () => {
   tmp?.remove();
 });
 
-// Mean absolute difference of two RGBA images' RGB inside `box` (CSS pixels of the element).
+// Mean absolute difference of two PNG screenshots' RGB inside `box` (CSS
+// pixels of the element); without `shotB`, the mean level of `shotA`.
 async function regionChange(page, shotA, shotB, box) {
   return page.evaluate(async ([a, b, r]) => {
     const pixels = async (base64) => {
@@ -42,11 +43,12 @@ async function regionChange(page, shotA, shotB, box) {
       c.drawImage(bitmap, 0, 0);
       return c.getImageData(Math.round(r.x0), Math.round(r.y0), Math.round(r.x1 - r.x0), Math.round(r.y1 - r.y0)).data;
     };
-    const [pa, pb] = [await pixels(a), await pixels(b)];
+    const pa = await pixels(a);
+    const pb = b ? await pixels(b) : new Uint8ClampedArray(pa.length);
     let sum = 0, n = 0;
     for (let i = 0; i < pa.length; i += 4) for (let c = 0; c < 3; c++, n++) sum += Math.abs(pa[i + c] - pb[i + c]);
     return sum / n;
-  }, [shotA.toString('base64'), shotB.toString('base64'), box]);
+  }, [shotA.toString('base64'), shotB?.toString('base64'), box]);
 }
 
 test('microphone: the mouth follows the speech (opens in words, closes in pauses) and the canvas changes there', async () => {
@@ -188,7 +190,45 @@ test('the embed page (a script tag and the element) draws the face without error
     await page.goto(`${server.url}/web/demo/embed.html`);
     await page.evaluate(() => document.querySelector('mouthpiece-face').face.ready);
     await page.waitForTimeout(500);
-    await page.locator('mouthpiece-face').screenshot({ path: artifact('embed.png') });
+    const shot = await page.locator('mouthpiece-face').screenshot({ path: artifact('embed.png') });
+    // The middle of the frame is the face, not the element's dark backdrop.
+    const level = await regionChange(page, shot, null, { x0: 140, y0: 100, x1: 220, y1: 200 });
+    assert.ok(level > 60, `the face is drawn (mean level ${level.toFixed(1)})`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+// A dropped/picked file and a sample sentence: the face speaks them through the
+// delay line, one frame per 40 ms of audio.
+test('a picked audio file and a GRID sample sentence drive the face, their sound delayed by the latency', async () => {
+  const browser = await launch();
+  try {
+    const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+    const errors = collectErrors(page);
+    await page.addInitScript(recordFrames);
+    await page.goto(`${server.url}/web/demo/`);
+    await page.evaluate(() => document.getElementById('face').face.ready);
+
+    await page.setInputFiles('#file', speech.file);
+    const expected = Math.floor(speech.seconds * 25);
+    await page.waitForFunction((n) => window.__frames.length >= n, expected - 5, { timeout: 120000 });
+    const delay = await page.evaluate(() => {
+      const face = document.getElementById('face').face;
+      return { delay: face.audio.delay.delayTime.value, latency: face.latency };
+    });
+    assert.ok(Math.abs(delay.delay * 1000 - delay.latency.totalMs) < 0.01);
+    assert.equal(delay.latency.totalMs, delay.latency.synthesisMs + 40);
+    assert.match(await page.locator('#latency').textContent(), /sound delayed to match the face by \d+ ms/);
+
+    const before = await page.evaluate(() => window.__frames.length);
+    await page.locator('#samples button').first().click();
+    await page.locator('#real').waitFor({ state: 'visible' });
+    await page.waitForFunction((n) => window.__frames.length >= n + 50, before, { timeout: 120000 });
+    const time = await page.evaluate(() => document.getElementById('video').currentTime);
+    assert.ok(time > 0.5, `the sample video plays (at ${time} s)`);
+    await page.screenshot({ path: artifact('demo-sample.png') });
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

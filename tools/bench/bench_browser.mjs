@@ -19,7 +19,8 @@ const server = await serve();
 const browser = await launch(['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream',
   `--use-file-for-fake-audio-capture=${speech.file}`]);
 
-const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
+const percentile = (v, q) => [...v].sort((a, b) => a - b)[Math.min(v.length - 1, Math.floor(q * v.length))];
+const median = (v) => percentile(v, 0.5);
 try {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   await page.goto(`${server.url}/web/demo/embed.html`);
@@ -54,26 +55,29 @@ try {
 
   // Synthesis in the worklet and the latency budget, on the fake microphone.
   await page.goto(`${server.url}/web/demo/?autostart=mic`);
-  await page.waitForFunction(() => document.getElementById('face').face?.stats.frames > 0, null, { timeout: 60000 });
+  // Measured after the first second (stream start-up).
+  await page.waitForFunction(() => document.getElementById('face').face?.stats.frames > 25, null, { timeout: 60000 });
   const r = await page.evaluate(async (ms) => {
     const face = document.getElementById('face').face;
-    let cost = 0, frames = 0, worst = 0;
+    let cost = 0, frames = 0;
+    const perPost = [];  // ms of synthesiser time per frame, per message
     face.audio.node.port.addEventListener('message', ({ data }) => {
       if (data.type !== 'frames') return;
       cost += data.costMs;
       frames += data.frames.length;
-      worst = Math.max(worst, data.costMs / data.frames.length);
+      perPost.push(data.costMs / data.frames.length);
     });
     await new Promise((resolve) => setTimeout(resolve, ms));
     const { ctx } = face.audio;
     return {
-      cost, frames, worst, sampleRate: ctx.sampleRate, baseLatency: ctx.baseLatency,
+      cost, frames, perPost, sampleRate: ctx.sampleRate, baseLatency: ctx.baseLatency,
       latency: face.latency, fps: face.stats.fps, renderMs: face.stats.renderMs,
     };
   }, seconds * 1000);
   const quantumMs = (128 / r.sampleRate) * 1000;
   console.log(`synthesis in the AudioWorklet (${r.sampleRate} Hz, ${seconds} s of speech with pauses): ` +
-    `${(r.cost / r.frames).toFixed(2)} ms per 40 ms frame (${r.frames} frames; worst post ${r.worst.toFixed(1)} ms/frame; Date.now resolution)`);
+    `mean ${(r.cost / r.frames).toFixed(2)} ms per 40 ms frame over ${r.frames} frames ` +
+    `(Date.now, 1 ms steps: per message 95th percentile ${percentile(r.perPost, 0.95).toFixed(0)} ms, max ${Math.max(...r.perPost).toFixed(0)} ms)`);
   console.log(`display: ${r.fps.toFixed(1)} fps, ${r.renderMs.toFixed(2)} ms CPU per draw call (live page)`);
   const frameMs = 1000 / 60;
   const budget = [

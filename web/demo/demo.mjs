@@ -52,6 +52,9 @@ drop.addEventListener('drop', (e) => {
   if (file) speakFile(file);
 });
 
+// When a sample ends, stop once its delayed sound has been heard.
+video.addEventListener('ended', () => setTimeout(() => face.stop(), face.face.latency?.totalMs ?? 0));
+
 async function playSample(id) {
   hideBanner();
   stopAll();
