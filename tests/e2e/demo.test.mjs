@@ -234,3 +234,31 @@ test('a picked audio file and a GRID sample sentence drive the face, their sound
     await browser.close();
   }
 });
+
+test('<mouthpiece-face src> plays its audio through a media element and fires frame events', async () => {
+  const browser = await launch();
+  try {
+    const page = await browser.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${server.url}/web/demo/embed.html`);
+    const r = await page.evaluate(async () => {
+      const el = document.createElement('mouthpiece-face');
+      el.setAttribute('src', '/grid/bbws9s.webm');
+      document.body.append(el);
+      await el.face.ready;
+      const frames = [];
+      el.addEventListener('frame', (e) => frames.push(e.detail));
+      const audio = el.shadowRoot.querySelector('audio');
+      await audio.play();
+      await new Promise((resolve) => setTimeout(resolve, 2500));
+      return { frames: frames.length, kind: el.face.source?.kind, keys: Object.keys(frames[0] ?? {}).sort(), params: frames[0]?.params.length, paramCount: el.face.appearance.paramCount };
+    });
+    assert.equal(r.kind, 'media');
+    assert.ok(r.frames >= 40, `${r.frames} frame events in 2.5 s`);
+    for (const key of ['time', 'params', 'landmarks', 'variance']) assert.ok(r.keys.includes(key), `detail.${key}`);
+    assert.equal(r.params, r.paramCount);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -52,17 +52,26 @@ drop.addEventListener('drop', (e) => {
   if (file) speakFile(file);
 });
 
-// When a sample ends, stop once its delayed sound has been heard.
-video.addEventListener('ended', () => setTimeout(() => face.stop(), face.face.latency?.totalMs ?? 0));
-
+// The real video plays muted beside the face, started as much later than the
+// sound as the sound is delayed, so picture, sound and synthesised face line up.
 async function playSample(id) {
   hideBanner();
   stopAll();
   $('real').hidden = false;
-  video.src = `/grid/${id}.webm`;
+  const url = `/grid/${id}.webm`;
+  video.muted = true;
+  video.src = url;
   try {
-    await face.attachMediaElement(video);
-    await video.play();
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`HTTP ${response.status}`);
+    const buffer = await face.face.decode(await response.arrayBuffer());
+    const startVideo = (e) => {
+      if (e.detail.kind !== 'buffer') return;
+      face.face.removeEventListener('sourcechange', startVideo);
+      setTimeout(() => video.play(), face.face.latency.totalMs);
+    };
+    face.face.addEventListener('sourcechange', startVideo);
+    await face.speak(buffer);
   } catch (e) {
     showBanner(`The sample ${id} could not be played: ${e.message}`);
   }
