@@ -4,8 +4,9 @@
 // log space so that unconstrained optimisers keep them positive.
 //
 // Gradients are "reverse mode": callers pass G = dL/dK for some scalar L and
-// the kernel accumulates dL/d(log params) and dL/d(inputs), using only
-// matrix products (O(N M q) for K(X, Xu)), never per-entry loops over q.
+// the kernel accumulates dL/d(log params) and dL/d(inputs). The batch forms
+// use only matrix products (O(N M q) for K(X, Xu)); the single-point forms
+// (crossRow*) are plain loops that allocate nothing, for per-frame synthesis.
 #include <string>
 #include <vector>
 
