@@ -10,7 +10,8 @@
 // (frames, default 2). Methods: attachMicrophone(), attachMediaElement(el),
 // speak(audioBuffer), stop(); `face` is the TalkingFace behind it.
 // Events: `frame` (detail = { time, index, params, landmarks, variance, level }),
-// `error` (detail = { message, kind }; the message is also shown on the face),
+// `error` (detail = { message, kind }; the message is shown over the face
+// unless a listener calls preventDefault()),
 // `ready` once the model is loaded.
 import { TalkingFace } from './talking-face.mjs';
 
@@ -78,11 +79,13 @@ export class MouthpieceFaceElement extends HTMLElement {
     }
   }
 
-  // Shows `error` (a FaceError or any Error) over the face and fires `error`.
+  // Fires `error` for `error` (a FaceError or any Error) and, unless a
+  // listener prevented it, shows the message over the face.
   showError(error) {
+    const event = new CustomEvent('error', { cancelable: true, detail: { message: error.message, kind: error.kind ?? 'other' } });
+    if (!this.dispatchEvent(event)) return;
     this.messageBox.textContent = error.message;
     this.messageBox.classList.add('shown');
-    this.dispatchEvent(new CustomEvent('error', { detail: { message: error.message, kind: error.kind ?? 'other' } }));
   }
 
   clearError() {

@@ -177,6 +177,11 @@ test('a model that fails to load is reported', async () => {
     const banner = page.locator('#banner');
     await banner.waitFor({ state: 'visible', timeout: 60000 });
     assert.match(await banner.textContent(), /face model could not be loaded .*HTTP 404/);
+    // On a page of its own the element shows the message over the face.
+    await page.goto(`${server.url}/web/demo/embed.html`);
+    const overlay = page.locator('mouthpiece-face .message');
+    await overlay.waitFor({ state: 'visible', timeout: 60000 });
+    assert.match(await overlay.textContent(), /face model could not be loaded .*HTTP 404/);
   } finally {
     await browser.close();
   }

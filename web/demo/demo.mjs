@@ -15,7 +15,11 @@ function showBanner(message) {
 }
 const hideBanner = () => { banner.hidden = true; };
 
-face.addEventListener('error', (e) => showBanner(e.detail.message));
+// The page shows errors in its banner instead of over the face.
+face.addEventListener('error', (e) => {
+  e.preventDefault();
+  showBanner(e.detail.message);
+});
 
 // --- sources -----------------------------------------------------------------
 
