@@ -155,10 +155,11 @@ TEST_P(GpLikelihood, GradientsMatchFiniteDifferences) {
     EXPECT_LT(fdMaxError([&](const Vec& b) { return lik(k, b[0], X, Y, a, Xu); }, Vec::Constant(1, lb),
                          Vec::Constant(1, g.dLogBeta)),
               1e-5);
-    if (a != Approx::Exact)
+    if (a != Approx::Exact) {
         EXPECT_LT(fdMaxError([&](const Vec& u) { return lik(k, lb, X, Y, a, unflat(u, M, q)); }, flat(Xu),
                              flat(g.dXu)),
                   1e-5);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllApproximations, GpLikelihood,

@@ -160,8 +160,9 @@ TEST(GpDynamics, PriorGradientMatchesFiniteDifferencesAndNeverCrossesSequences) 
             << approxName(a);
         Kernel kk = k;
         EXPECT_LT(fdMaxError([&](const Vec& v) { kk.setParams(v); return L(kk, X, Xu); }, k.params(), g.dKernel), 1e-6);
-        if (a != Approx::Exact)
+        if (a != Approx::Exact) {
             EXPECT_LT(fdMaxError([&](const Vec& v) { return L(k, X, unflat(v, 3, q)); }, flat(Xu), flat(g.dXu)), 1e-6);
+        }
     }
     EXPECT_THROW(makeTransitions({{0, 5}, {4, 3}}, 10), std::invalid_argument);
     EXPECT_THROW(makeTransitions({{0, 11}}, 10), std::invalid_argument);
