@@ -22,7 +22,9 @@ export class NoWebGLError extends Error {
 // The first of WebGL2 / WebGL1 the canvas gives (WebGL1 only if `maxVersion`
 // is 1); throws NoWebGLError if neither.
 export function createContext(canvas, maxVersion = 2) {
-  const attributes = { alpha: true, premultipliedAlpha: true, antialias: true, preserveDrawingBuffer: false };
+  // No multisampling: the face's silhouette is already soft (its texture fades to
+  // transparent over the border texel, magnified on screen).
+  const attributes = { alpha: true, premultipliedAlpha: true, antialias: false, preserveDrawingBuffer: false };
   const kinds = maxVersion >= 2 ? ['webgl2', 'webgl', 'experimental-webgl'] : ['webgl', 'experimental-webgl'];
   for (const kind of kinds) {
     const gl = canvas.getContext(kind, attributes);
