@@ -240,6 +240,7 @@ export class TalkingFace extends EventTarget {
     if (!this.source) return;
     this.source.stop();
     this.audio.node.port.postMessage({ type: 'stop' });
+    this.timeline.clear();  // back to the neutral face, not frozen mid-word
     this.source = null;
     this.dispatchEvent(new CustomEvent('sourcechange', { detail: { kind: null } }));
   }
@@ -262,11 +263,17 @@ export class TalkingFace extends EventTarget {
     // Redraw every display frame while a source plays; otherwise only when
     // the canvas changed size or the source stopped.
     this.needsDraw = true;
-    new ResizeObserver(() => { this.needsDraw = true; }).observe(this.canvas);
+    this.resizeObserver = new ResizeObserver(() => { this.needsDraw = true; });
+    this.resizeObserver.observe(this.canvas);
     this.addEventListener('sourcechange', () => { this.needsDraw = true; });
+    let dpr = globalThis.devicePixelRatio;
     const tick = () => {
       if (this.disposed) return;
       this.raf = requestAnimationFrame(tick);
+      if (globalThis.devicePixelRatio !== dpr) {  // zoom, or a move to another screen
+        dpr = globalThis.devicePixelRatio;
+        this.needsDraw = true;
+      }
       if (!this.source && !this.needsDraw) return;
       this.needsDraw = false;
       const face = this.source ? this.timeline.sample(this.#faceTime(this.audio)) : null;
@@ -290,6 +297,7 @@ export class TalkingFace extends EventTarget {
   dispose() {
     this.disposed = true;
     cancelAnimationFrame(this.raf);
+    this.resizeObserver?.disconnect();
     this.stop();
     this.audioReady?.then(({ ctx }) => ctx.close());
     this.renderer?.dispose();
