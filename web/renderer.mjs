@@ -192,6 +192,10 @@ export class FaceRenderer {
     const { gl, version } = createContext(canvas, maxWebGL);
     this.gl = gl;
     this.webglVersion = version;
+    // A lost context (GPU reset, too many contexts) is rebuilt when the
+    // browser restores it; until then draw() does nothing.
+    canvas.addEventListener('webglcontextlost', (e) => e.preventDefault());
+    canvas.addEventListener('webglcontextrestored', () => this.#setUp());
     this.#setUp();
   }
 
@@ -255,6 +259,7 @@ export class FaceRenderer {
   // floats, frame pixels).
   draw(params, landmarks) {
     const { gl, appearance: a } = this;
+    if (gl.isContextLost()) return null;
     const tex = a.texture;
     for (let p = 0; p < a.paramCount; p++) this.weights[p] = params[p] * tex.basisScale[p];
 

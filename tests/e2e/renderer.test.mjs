@@ -157,3 +157,27 @@ test('real model: GPU texture = the core\'s textureFromParams for synthesised fr
     tmp.remove();
   }
 });
+
+test('a lost WebGL context is rebuilt when restored', async () => {
+  const page = await browser.newPage();
+  await page.goto(`${server.url}/web/demo/embed.html`);
+  const r = await page.evaluate(async () => {
+    const el = document.querySelector('mouthpiece-face');
+    await el.face.ready;
+    const { renderer, appearance: a } = el.face;
+    const params = new Float32Array(a.paramCount);
+    const before = renderer.draw(params, a.meanShape) && renderer.readTexture();
+    const lose = renderer.gl.getExtension('WEBGL_lose_context');
+    lose.loseContext();
+    await new Promise((resolve) => setTimeout(resolve, 100));
+    const whileLost = renderer.draw(params, a.meanShape);
+    lose.restoreContext();
+    await new Promise((resolve) => renderer.canvas.addEventListener('webglcontextrestored', resolve, { once: true }));
+    renderer.draw(params, a.meanShape);
+    const after = renderer.readTexture();
+    return { whileLost, same: before.every((v, i) => v === after[i]), nonzero: after.some((v) => v > 0) };
+  });
+  assert.equal(r.whileLost, null);
+  assert.ok(r.nonzero && r.same, 'the restored renderer draws the same texture');
+  await page.close();
+});
