@@ -130,11 +130,17 @@ Image medianImage(const std::vector<Image>& images) {
     if (images.empty()) throw std::invalid_argument("medianImage: no images");
     for (const auto& im : images) requireSize(im, images[0].width, images[0].height, "medianImage: an image");
     Image out(images[0].width, images[0].height);
-    std::vector<uint8_t> values(images.size());
-    for (size_t i = 0; i < out.rgb.size(); ++i) {
-        for (size_t k = 0; k < images.size(); ++k) values[k] = images[k].rgb[i];
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        out.rgb[i] = values[values.size() / 2];
+    // Per pixel, the whole colour of the image whose brightness is the median: a
+    // per-channel median would mix channels of different images (hair and skin
+    // make orange).
+    std::vector<std::pair<int, size_t>> luma(images.size());
+    for (size_t p = 0; p < size_t(out.width) * out.height; ++p) {
+        for (size_t k = 0; k < images.size(); ++k) {
+            const uint8_t* c = &images[k].rgb[3 * p];
+            luma[k] = {299 * c[0] + 587 * c[1] + 114 * c[2], k};
+        }
+        std::nth_element(luma.begin(), luma.begin() + luma.size() / 2, luma.end());
+        std::copy_n(&images[luma[luma.size() / 2].second].rgb[3 * p], 3, &out.rgb[3 * p]);
     }
     return out;
 }

@@ -42,7 +42,7 @@ private:
     int trainingShapes_ = 0, procrustesIterations_ = 0;
 };
 
-// Per-pixel median of same-sized images (a background without the moving parts).
+// Per-pixel median (by brightness) of same-sized images: a background without the moving parts.
 Image medianImage(const std::vector<Image>& images);
 
 }  // namespace mp::aam

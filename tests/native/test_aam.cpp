@@ -280,3 +280,18 @@ TEST(AamParamsCsv, RoundTripsAndRejectsBadRows) {
     EXPECT_THROW(parseParamsCsv("frame,p1\n0,1\n"), std::runtime_error);
     EXPECT_THROW(parseParamsCsv("frame,p0\n1,1\n"), std::runtime_error);
 }
+
+TEST(AamBackground, MedianKeepsWholeColoursOfRealFrames) {
+    // Three real frames of one clip: each output pixel is the colour of one input
+    // frame (never channels mixed from different frames), and the static background
+    // is the frames' own.
+    const Clip& c = clip("bbaf2n");
+    const std::vector<Image> frames = {c.frames[0], c.frames[37], c.frames[74]};
+    const Image m = medianImage(frames);
+    for (size_t p = 0; p < size_t(m.width) * m.height; p += 97) {
+        bool found = false;
+        for (const auto& f : frames) found = found || std::equal(&m.rgb[3 * p], &m.rgb[3 * p] + 3, &f.rgb[3 * p]);
+        EXPECT_TRUE(found) << "pixel " << p;
+    }
+    EXPECT_THROW(medianImage({c.frames[0], Image(10, 10)}), std::invalid_argument);
+}
