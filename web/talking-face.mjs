@@ -23,6 +23,11 @@ export class FaceError extends Error {
   }
 }
 
+// A frame reaches the main thread a little after the synthesiser's nominal
+// latency: the render quantum, the resampler's delay and the port's message
+// hop (measured in headless Chromium: 7 ms at best, ~20 ms median).
+const DELIVERY_MARGIN_MS = 20;
+
 const MIC_CONSTRAINTS = { audio: { echoCancellation: false, noiseSuppression: false, autoGainControl: false } };
 
 function microphoneError(e) {
@@ -62,7 +67,9 @@ export class TalkingFace extends EventTarget {
     super();
     this.canvas = canvas;
     this.options = { model, lookahead, iterations };
-    this.stats = { fps: 0, renderMs: 0, synthMsPerFrame: 0, frames: 0 };
+    // lateDraws: display frames drawn while the frame after the shown time had
+    // not arrived yet (the face held still instead of interpolating).
+    this.stats = { fps: 0, renderMs: 0, synthMsPerFrame: 0, frames: 0, draws: 0, lateDraws: 0 };
     this.source = null;  // { kind, node, stop() }
     this.ready = this.#load();
     this.ready.catch((e) => this.#fail(e));
@@ -125,12 +132,12 @@ export class TalkingFace extends EventTarget {
       });
       const { latencyMs } = await ready;
       node.port.onmessage = ({ data }) => this.#onWorkletMessage(data);
-      // One frame more than the synthesiser's latency: blending frame t into
-      // t + 1 needs t + 1 in hand.
-      const delaySeconds = (latencyMs + 1000 / FPS) / 1000;
+      // One frame more than the synthesiser's latency (blending frame t into
+      // t + 1 needs t + 1 in hand), and the delivery margin.
+      const delaySeconds = (latencyMs + 1000 / FPS + DELIVERY_MARGIN_MS) / 1000;
       const delay = new DelayNode(ctx, { maxDelayTime: 1, delayTime: delaySeconds });
       delay.connect(ctx.destination);
-      this.latency = { synthesisMs: latencyMs, interpolationMs: 1000 / FPS, totalMs: delaySeconds * 1000 };
+      this.latency = { synthesisMs: latencyMs, interpolationMs: 1000 / FPS, deliveryMs: DELIVERY_MARGIN_MS, totalMs: delaySeconds * 1000 };
       this.audio = { ctx, node, delay, delaySeconds };
       return this.audio;
     })();
@@ -276,7 +283,12 @@ export class TalkingFace extends EventTarget {
       }
       if (!this.source && !this.needsDraw) return;
       this.needsDraw = false;
-      const face = this.source ? this.timeline.sample(this.#faceTime(this.audio)) : null;
+      const t = this.source ? this.#faceTime(this.audio) : 0;
+      const face = this.source ? this.timeline.sample(t) : null;
+      if (face) {
+        this.stats.draws++;
+        if (t > this.timeline.latest.time) this.stats.lateDraws++;
+      }
       const { params, landmarks } = face ?? this.timeline.latest ?? this.neutral;
       const t0 = performance.now();
       this.renderer.draw(params, landmarks);

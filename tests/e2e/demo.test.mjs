@@ -224,7 +224,7 @@ test('a picked audio file and a GRID sample sentence drive the face, their sound
       return { delay: face.audio.delay.delayTime.value, latency: face.latency };
     });
     assert.ok(Math.abs(delay.delay * 1000 - delay.latency.totalMs) < 0.01);
-    assert.equal(delay.latency.totalMs, delay.latency.synthesisMs + 40);
+    assert.ok(Math.abs(delay.latency.totalMs - (delay.latency.synthesisMs + 40 + delay.latency.deliveryMs)) < 1e-9);
     assert.match(await page.locator('#latency').textContent(), /sound delayed to match the face by \d+ ms/);
 
     const before = await page.evaluate(() => window.__frames.length);

@@ -5,8 +5,9 @@
 //     readPixels) at a few canvas sizes;
 //   - synthesis cost per 40 ms frame inside the AudioWorklet, on a fake
 //     microphone playing held-out GRID speech;
-//   - the microphone-to-face latency budget: look-ahead, interpolation, audio
-//     buffering, rendering.
+//   - the microphone-to-face latency budget: look-ahead, interpolation, the
+//     worklet-to-page delivery margin (render quantum and message hop inside),
+//     audio buffering, rendering; and how often the page had to wait for a frame.
 //
 //   node tools/bench/bench_browser.mjs [seconds of microphone, default 15]
 // Uses models/grid-s1.mpm, else out/dev.mpm ($MOUTHPIECE_MODEL overrides).
@@ -69,21 +70,24 @@ try {
     });
     await new Promise((resolve) => setTimeout(resolve, ms));
     const { ctx } = face.audio;
+    const late = face.stats.lateDraws / face.stats.draws;
     return {
+      late,
       cost, frames, perPost, sampleRate: ctx.sampleRate, baseLatency: ctx.baseLatency,
       latency: face.latency, fps: face.stats.fps, renderMs: face.stats.renderMs,
     };
   }, seconds * 1000);
-  const quantumMs = (128 / r.sampleRate) * 1000;
   console.log(`synthesis in the AudioWorklet (${r.sampleRate} Hz, ${seconds} s of speech with pauses): ` +
     `mean ${(r.cost / r.frames).toFixed(2)} ms per 40 ms frame over ${r.frames} frames ` +
     `(Date.now, 1 ms steps: per message 95th percentile ${percentile(r.perPost, 0.95).toFixed(0)} ms, max ${Math.max(...r.perPost).toFixed(0)} ms)`);
-  console.log(`display: ${r.fps.toFixed(1)} fps, ${r.renderMs.toFixed(2)} ms CPU per draw call (live page)`);
+  console.log(`display: ${r.fps.toFixed(1)} fps, ${r.renderMs.toFixed(2)} ms CPU per draw call (live page); ` +
+    `${(100 * r.late).toFixed(1)}% of draws waited for their next frame`);
   const frameMs = 1000 / 60;
   const budget = [
     ['look-ahead + back-constraint context (synthesiser latency)', r.latency.synthesisMs],
     ['interpolation (one frame in hand)', r.latency.interpolationMs],
-    ['audio input buffering (render quantum + context base latency)', quantumMs + r.baseLatency * 1000],
+    ['delivery margin (worklet to main thread)', r.latency.deliveryMs],
+    ['audio graph buffering (AudioContext.baseLatency)', r.baseLatency * 1000],
     ['rendering (half a 60 Hz display frame on average + draw)', frameMs / 2 + r.renderMs],
   ];
   console.log('microphone-to-face latency budget:');

@@ -148,7 +148,7 @@ function showFigures() {
     const what = source?.kind === 'microphone'
       ? 'the face trails your voice by'
       : 'sound delayed to match the face by';
-    $('latency').textContent = `${what} ${latency.totalMs.toFixed(0)} ms (look-ahead ${latency.synthesisMs.toFixed(0)} ms + interpolation ${latency.interpolationMs.toFixed(0)} ms)`;
+    $('latency').textContent = `${what} ${latency.totalMs.toFixed(0)} ms (look-ahead ${latency.synthesisMs.toFixed(0)} ms + interpolation ${latency.interpolationMs.toFixed(0)} ms + delivery ${latency.deliveryMs} ms)`;
   }
   micButton.textContent = source?.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 }
