@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MOUTHPIECE_ASAN "Build with AddressSanitizer and UBSan (native only)" OFF)
+# Training is dominated by dense products; with AVX2/FMA Eigen runs them about
+# 3x faster. Off by default so binaries run on any x86-64 machine.
+option(MOUTHPIECE_MARCH_NATIVE "Optimise the native build for this machine's CPU (-march=native)" OFF)
 
 # Under emcmake, CMake searches only the Emscripten sysroot; the header-only
 # dependencies live in Debian's /usr/include, so look there explicitly.
@@ -24,6 +27,9 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb
 if(MOUTHPIECE_ASAN AND NOT EMSCRIPTEN)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOUTHPIECE_MARCH_NATIVE AND NOT EMSCRIPTEN)
+  add_compile_options(-march=native)
 endif()
 if(EMSCRIPTEN)
   # C++ exceptions must be catchable so the bindings can turn them into JS
