@@ -33,22 +33,30 @@ after(async () => {
   tmp?.remove();
 });
 
-// Mean absolute difference of two PNG screenshots' RGB inside `box` (CSS
-// pixels of the element); without `shotB`, the mean level of `shotA`.
-async function regionChange(page, shotA, shotB, box) {
-  return page.evaluate(async ([a, b, r]) => {
-    const pixels = async (base64) => {
+// The RGB inside `box` (CSS pixels of the element) of each PNG screenshot,
+// compared in the page: { level } of the first (mean value) and the largest
+// mean absolute difference between any two, with the pair.
+async function regionStats(page, shots, box) {
+  return page.evaluate(async ([images, r]) => {
+    const region = async (base64) => {
       const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${base64}`)).blob());
       const c = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
       c.drawImage(bitmap, 0, 0);
-      return c.getImageData(Math.round(r.x0), Math.round(r.y0), Math.round(r.x1 - r.x0), Math.round(r.y1 - r.y0)).data;
+      const rgba = c.getImageData(Math.round(r.x0), Math.round(r.y0), Math.round(r.x1 - r.x0), Math.round(r.y1 - r.y0)).data;
+      return rgba.filter((_, i) => i % 4 !== 3);
     };
-    const pa = await pixels(a);
-    const pb = b ? await pixels(b) : new Uint8ClampedArray(pa.length);
-    let sum = 0, n = 0;
-    for (let i = 0; i < pa.length; i += 4) for (let c = 0; c < 3; c++, n++) sum += Math.abs(pa[i + c] - pb[i + c]);
-    return sum / n;
-  }, [shotA.toString('base64'), shotB?.toString('base64'), box]);
+    const regions = await Promise.all(images.map(region));
+    const level = regions[0].reduce((s, v) => s + v, 0) / regions[0].length;
+    let change = 0, pair = [0, 0];
+    for (let i = 0; i < regions.length; i++) {
+      for (let j = i + 1; j < regions.length; j++) {
+        let sum = 0;
+        for (let k = 0; k < regions[i].length; k++) sum += Math.abs(regions[i][k] - regions[j][k]);
+        if (sum / regions[i].length > change) { change = sum / regions[i].length; pair = [i, j]; }
+      }
+    }
+    return { level, change, pair };
+  }, [shots.map((s) => s.toString('base64')), box]);
 }
 
 test('microphone: the mouth follows the speech (opens in words, closes in pauses) and the canvas changes there', async () => {
@@ -118,16 +126,12 @@ test('microphone: the mouth follows the speech (opens in words, closes in pauses
                             y0: vp.y + (b.y0 / 288) * vp.height, y1: vp.y + (b.y1 / 288) * vp.height });
     const mouth = toCss(mouthBox(used[0].landmarks, 0.3));
     const corner = toCss({ x0: 4, y0: 4, x1: 40, y1: 40 });
-    let mouthChange = 0, cornerChange = 0, mostChanged = [0, 0];
-    for (let i = 1; i < shots.length; i++) {
-      const m = await regionChange(page, shots[0], shots[i], mouth);
-      if (m > mouthChange) { mouthChange = m; mostChanged = [0, i]; }
-      cornerChange = Math.max(cornerChange, await regionChange(page, shots[0], shots[i], corner));
-    }
-    writeFileSync(artifact('demo-mic-face-a.png'), shots[mostChanged[0]]);
-    writeFileSync(artifact('demo-mic-face-b.png'), shots[mostChanged[1]]);
+    const { change: mouthChange, pair } = await regionStats(page, shots, mouth);
+    const { change: cornerChange } = await regionStats(page, shots, corner);
+    writeFileSync(artifact('demo-mic-face-a.png'), shots[pair[0]]);
+    writeFileSync(artifact('demo-mic-face-b.png'), shots[pair[1]]);
     console.log(`canvas change: mouth region ${mouthChange.toFixed(2)} levels, background corner ${cornerChange.toFixed(2)}`);
-    assert.ok(mouthChange > 4, `the mouth region changed by only ${mouthChange.toFixed(2)} levels`);
+    assert.ok(mouthChange > 4, `the mouth region changed by at most ${mouthChange.toFixed(2)} levels`);
     assert.ok(cornerChange < 1, `the background corner changed by ${cornerChange.toFixed(2)} levels`);
 
     const latency = await page.locator('#latency').textContent();
@@ -197,7 +201,7 @@ test('the embed page (a script tag and the element) draws the face without error
     await page.waitForTimeout(500);
     const shot = await page.locator('mouthpiece-face').screenshot({ path: artifact('embed.png') });
     // The middle of the frame is the face, not the element's dark backdrop.
-    const level = await regionChange(page, shot, null, { x0: 140, y0: 100, x1: 220, y1: 200 });
+    const { level } = await regionStats(page, [shot], { x0: 140, y0: 100, x1: 220, y1: 200 });
     assert.ok(level > 60, `the face is drawn (mean level ${level.toFixed(1)})`);
     assert.deepEqual(errors, []);
   } finally {
