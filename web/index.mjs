@@ -264,8 +264,9 @@ export class SynthStream {
   }
 }
 
-// A core batch -> one object per frame (views into the batch's arrays).
+// A core batch (null: no frame) -> one object per frame (views into the batch's arrays).
 function frames(batch, paramCount, landmarkCount) {
+  if (batch === null) return [];
   const out = new Array(batch.count);
   const L = 2 * landmarkCount;
   for (let i = 0; i < batch.count; i++) {

@@ -244,7 +244,8 @@ private:
 // Live synthesis: push() Float32 PCM at the rate given at construction, in
 // chunks of any size; each call returns the frames it completed as one batch
 // { first, count, params: Float32Array(count x P), landmarks: (count x 2L),
-// variance: (count) } so a 128-sample AudioWorklet quantum costs one call.
+// variance: (count) }, or null if none, so a 128-sample AudioWorklet quantum
+// costs one call.
 class SynthStream {
 public:
     // The stream is made before the model is shared, so a constructor that
@@ -291,7 +292,10 @@ private:
         variance_.clear();
         first_ = stream_->framesEmitted();
     }
+    // null when the call completed no frame (most 128-sample pushes): no
+    // arrays to make for nothing.
     val batch() const {
+        if (variance_.empty()) return val::null();
         val out = val::object();
         out.set("first", first_);
         out.set("count", int(variance_.size()));
