@@ -39,26 +39,30 @@ function requireRate(sampleRate, what) {
 // Core options: a compiled `wasmModule` becomes an instantiateWasm hook (the
 // AudioWorklet case: the main thread compiles and posts it); where there is no
 // URL the glue must not try to resolve the .wasm's location itself.
-function coreOptions({ wasmBinary, wasmModule, instantiateWasm, locateFile }) {
+const CORE_OPTIONS = ['wasmBinary', 'wasmModule', 'instantiateWasm', 'locateFile'];
+
+function loadCoreWith({ wasmBinary, wasmModule, instantiateWasm, locateFile }) {
   const options = {};
   if (wasmBinary) options.wasmBinary = wasmBinary;
   if (instantiateWasm) options.instantiateWasm = instantiateWasm;
-  if (wasmModule) {
-    options.instantiateWasm = (imports, receive) => {
-      WebAssembly.instantiate(wasmModule, imports).then((instance) => receive(instance));
-      return {};
-    };
-  }
   if (locateFile) options.locateFile = locateFile;
   else if (typeof URL === 'undefined') options.locateFile = (p) => p;
-  return options;
+  if (!wasmModule) return loadCore(options);
+  // The glue's hook has no error path: a failed instantiation would leave it waiting forever.
+  return new Promise((resolve, reject) => {
+    options.instantiateWasm = (imports, receive) => {
+      WebAssembly.instantiate(wasmModule, imports).then(receive).catch((e) => {
+        reject(new Error(`mouthpiece: cannot instantiate options.wasmModule: ${e.message}`));
+      });
+      return {};
+    };
+    loadCore(options).then(resolve, reject);
+  });
 }
 
-const CORE_OPTIONS = ['wasmBinary', 'wasmModule', 'instantiateWasm', 'locateFile'];
-
 function getCore(options) {
-  if (CORE_OPTIONS.some((k) => options[k])) return loadCore(coreOptions(options));
-  defaultCore ??= loadCore(coreOptions(options)).catch((e) => {
+  if (CORE_OPTIONS.some((k) => options[k])) return loadCoreWith(options);
+  defaultCore ??= loadCoreWith(options).catch((e) => {
     defaultCore = undefined;  // let a later call retry
     throw e;
   });
@@ -81,7 +85,7 @@ async function modelBytes(model) {
     const url = new URL(DEFAULT_MODEL, import.meta.url);
     return new Uint8Array(inNode ? await readLocal(url) : await fetchBytes(url.href));
   }
-  if (typeof model === 'string' || model instanceof URL) {
+  if (typeof model === 'string' || (typeof URL !== 'undefined' && model instanceof URL)) {
     const text = String(model);
     if (inNode && !/^https?:/i.test(text)) return new Uint8Array(await readLocal(text.startsWith('file:') ? new URL(text) : text));
     return new Uint8Array(await fetchBytes(text));

@@ -154,6 +154,9 @@ test('bad model bytes are a clear Error', async () => {
   for (const [model, message] of cases) await assert.rejects(createSynthesizer({ model }), message);
   await assert.rejects(createSynthesizer({ model: [1, 2, 3] }), /options.model must be/);
   await assert.rejects(createSynthesizer({ model: path.join(tmp.dir, 'missing.mpm') }), /ENOENT/);
+  // A compiled module that is not the core (an empty one) must reject, not hang.
+  const notTheCore = await WebAssembly.compile(Uint8Array.of(0, 0x61, 0x73, 0x6d, 1, 0, 0, 0));
+  await assert.rejects(createSynthesizer({ model: bytes, wasmModule: notTheCore }), /cannot instantiate options.wasmModule/);
 });
 
 test('bad PCM and sample rates are clear Errors, and the synthesiser still works after them', () => {
