@@ -136,14 +136,16 @@ namespace {
 // Sums from which one method's TrackingFigures are made.
 struct Tally {
     long frames = 0, accelTerms = 0;
-    double sqLandmark = 0, psnrSum = 0, worst = std::numeric_limits<double>::infinity(), sqAccel = 0, residual = 0;
+    double sqLandmark = 0, psnrSum = 0, worst = std::numeric_limits<double>::infinity(), sqAccel = 0;
+    std::vector<double> residuals;
 
     void add(const Tally& o) {
         frames += o.frames, accelTerms += o.accelTerms;
-        sqLandmark += o.sqLandmark, psnrSum += o.psnrSum, sqAccel += o.sqAccel, residual += o.residual;
+        sqLandmark += o.sqLandmark, psnrSum += o.psnrSum, sqAccel += o.sqAccel;
+        residuals.insert(residuals.end(), o.residuals.begin(), o.residuals.end());
         worst = std::min(worst, o.worst);
     }
-    TrackingFigures figures(int points) const {
+    TrackingFigures figures(int points) {
         TrackingFigures f;
         f.frames = frames;
         if (!frames) return f;
@@ -151,7 +153,8 @@ struct Tally {
         f.meanPsnr = psnrSum / double(frames);
         f.worstPsnr = worst;
         f.jitter = accelTerms ? std::sqrt(sqAccel / double(accelTerms)) : 0;
-        f.textureResidual = residual / double(frames);
+        std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+        f.textureResidual = residuals[residuals.size() / 2];
         return f;
     }
 };
@@ -175,7 +178,7 @@ void scoreFrame(const AamModel& model, const AamFitter& fitter, const Image& fra
     const double p = psnr(frame, drawn, coverage);
     tally.psnrSum += p;
     tally.worst = std::min(tally.worst, p);
-    tally.residual += fitter.residual(frame, f);
+    tally.residuals.push_back(fitter.residual(frame, f));
     ++tally.frames;
 }
 

@@ -42,7 +42,8 @@ struct TrackingFigures {
     double meanPsnr = 0;       // dB, face region of the reconstruction vs the real frame, mean over frames
     double worstPsnr = 0;      // dB, lowest frame
     double jitter = 0;         // px, RMS second difference of landmarks over consecutive frames
-    double textureResidual = 0;  // mean squared normalised texture residual (0..255 units)
+    double textureResidual = 0;  // median over frames of the mean squared normalised texture residual
+                                 // (a median: a frame where dlib failed can have a residual 1e5 times the rest)
 };
 
 struct EvalFigures {

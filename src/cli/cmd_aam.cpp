@@ -170,7 +170,7 @@ int project(int argc, char** argv) {
 
 void printTracking(const char* name, const aam::TrackingFigures& f) {
     std::printf("  %-10s frames %ld  landmark RMSE vs dlib %.3f px  PSNR face %.2f dB (worst %.2f)  jitter %.3f px  "
-                "texture residual %.1f\n",
+                "median texture residual %.1f\n",
                 name, f.frames, f.landmarkRmse, f.meanPsnr, f.worstPsnr, f.jitter, f.textureResidual);
 }
 
