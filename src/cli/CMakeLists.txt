@@ -10,6 +10,7 @@ add_executable(mouthpiece
   cmd_mfcc.cpp
   cmd_aam.cpp
   cmd_render.cpp
+  cmd_eval.cpp
   video_writer.cpp
   render_video.cpp
 )

@@ -11,5 +11,6 @@ int cmdCorpus(int argc, char** argv);
 int cmdMfcc(int argc, char** argv);
 int cmdAam(int argc, char** argv);
 int cmdRender(int argc, char** argv);
+int cmdEval(int argc, char** argv);
 
 }  // namespace mp::cli

@@ -24,6 +24,7 @@ const Command kCommands[] = {
     {"mfcc", "compute MFCC features of an audio or video file (CSV)", mp::cli::cmdMfcc},
     {"aam", "Active Appearance Model: train, fit, project a corpus, evaluate", mp::cli::cmdAam},
     {"render", "render AAM parameters as video (H.264, audio muxed in)", mp::cli::cmdRender},
+    {"eval", "evaluation protocol: methods on random train/test splits -> results.json, report.html", mp::cli::cmdEval},
 };
 
 void printUsage(FILE* f) {

@@ -10,6 +10,15 @@ target_sources(mp_core PRIVATE
   metrics.cpp
   model_selection.cpp
   significance.cpp
+  sgplvm_method.cpp
   trajectory.cpp
   voice_puppetry.cpp
 )
+if(TARGET mp_native)
+  # The protocol and its report: files, threads and tools, not needed in the browser.
+  target_sources(mp_native PRIVATE
+    protocol.cpp
+    protocol_runner.cpp
+    report.cpp
+  )
+endif()

@@ -73,7 +73,12 @@ MethodScores evaluateMethod(AudioToVisual& method, const std::vector<EvalSequenc
     std::vector<Eigen::MatrixXd> audio, visual;
     for (const auto& s : train) audio.push_back(s.audio), visual.push_back(s.visual);
     method.train(audio, visual);
+    return scoreMethod(method, test, reconstruct);
+}
 
+MethodScores scoreMethod(const AudioToVisual& method, const std::vector<EvalSequence>& test,
+                         const LandmarkReconstruction& reconstruct) {
+    if (test.empty()) throw std::invalid_argument("evaluate: no test sequences");
     MethodScores r;
     r.method = method.name();
     std::vector<Eigen::MatrixXd> predUsable, truthUsable, predDelta, truthDelta;

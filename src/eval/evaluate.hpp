@@ -46,6 +46,11 @@ struct MethodScores {
 MethodScores evaluateMethod(AudioToVisual& method, const std::vector<EvalSequence>& train,
                             const std::vector<EvalSequence>& test, const LandmarkReconstruction& reconstruct);
 
+// The scoring half of evaluateMethod, for a method already trained (e.g. one
+// model scored with several prediction settings).
+MethodScores scoreMethod(const AudioToVisual& method, const std::vector<EvalSequence>& test,
+                         const LandmarkReconstruction& reconstruct);
+
 // Every method of the comparison with its settings chosen on validation data:
 // mean face, energy regression, ridge regression, nearest neighbour, Voice Puppetry.
 std::vector<std::unique_ptr<AudioToVisual>> standardMethods(uint64_t seed = 1);

@@ -4,6 +4,7 @@ target_sources(mp_core PRIVATE
   container.cpp
   corpus.cpp
   landmarks_csv.cpp
+  json.cpp
 )
 if(TARGET mp_native)
   target_sources(mp_native PRIVATE audio_file.cpp)

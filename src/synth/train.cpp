@@ -75,26 +75,34 @@ TrainingSequences trainingSequences(const io::Corpus& corpus, const std::vector<
     return s;
 }
 
+Model modelFromSequences(const std::vector<Eigen::MatrixXf>& audio, const std::vector<Eigen::MatrixXf>& visual,
+                         const aam::AamModel& aam, const TrainOptions& options, const gp::IterationCallback& callback) {
+    if (visual.empty()) throw std::invalid_argument("no training sequences");
+    if (visual.front().cols() != aam.paramCount())
+        throw std::invalid_argument("the corpus AAM parameters (" + std::to_string(visual.front().cols()) +
+                                    ") do not match the AAM (" + std::to_string(aam.paramCount()) + ")");
+    const gp::SgplvmModel trained = gp::trainSgplvm(audio, visual, options.sgplvm, callback);
+    Model m;
+    m.sgplvm = gp::SgplvmInference::fromModel(trained, options.hmmStates);
+    m.aam = aam;
+    m.info["final_objective"] = std::to_string(trained.optimisation.objective);
+    return m;
+}
+
 Model trainModel(const io::Corpus& corpus, const std::vector<std::string>& clipIds, const aam::AamModel& aam,
                  const TrainOptions& options, const gp::IterationCallback& callback) {
     if (corpus.mfccPreset != "model")
         throw std::invalid_argument("the corpus MFCC preset is '" + corpus.mfccPreset +
                                     "'; training needs the 'model' preset");
-    Model m;
+    const audio::RunningCmvnParams cmvn = cmvnPrior(corpus, clipIds);
+    const TrainingSequences seqs = trainingSequences(corpus, clipIds, cmvn, options.minSegment);
+    Model m = modelFromSequences(seqs.audio, seqs.visual, aam, options, callback);
     m.mfcc = audio::MfccConfig::model();
-    m.cmvn = cmvnPrior(corpus, clipIds);
-    const TrainingSequences seqs = trainingSequences(corpus, clipIds, m.cmvn, options.minSegment);
-    if (seqs.visual.front().cols() != aam.paramCount())
-        throw std::invalid_argument("the corpus AAM parameters (" + std::to_string(seqs.visual.front().cols()) +
-                                    ") do not match the AAM (" + std::to_string(aam.paramCount()) + ")");
-    const gp::SgplvmModel trained = gp::trainSgplvm(seqs.audio, seqs.visual, options.sgplvm, callback);
-    m.sgplvm = gp::SgplvmInference::fromModel(trained, options.hmmStates);
-    m.aam = aam;
+    m.cmvn = cmvn;
     std::string ids;
     for (const auto& id : clipIds) ids += (ids.empty() ? "" : ",") + id;
     m.info["training_clips"] = ids;
     m.info["training_frames"] = std::to_string(seqs.frames);
-    m.info["final_objective"] = std::to_string(trained.optimisation.objective);
     return m;
 }
 

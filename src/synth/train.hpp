@@ -32,6 +32,14 @@ audio::RunningCmvnParams cmvnPrior(const io::Corpus& corpus, const std::vector<s
 TrainingSequences trainingSequences(const io::Corpus& corpus, const std::vector<std::string>& clipIds,
                                     const audio::RunningCmvnParams& cmvn, int minSegment);
 
+// The SGPLVM trained on sequences already normalised and cut (as
+// trainingSequences makes them), in a Model with the AAM; the caller sets the
+// audio front end (mfcc, cmvn). Throws std::invalid_argument when the visual
+// width is not the AAM's parameter count.
+Model modelFromSequences(const std::vector<Eigen::MatrixXf>& audio, const std::vector<Eigen::MatrixXf>& visual,
+                         const aam::AamModel& aam, const TrainOptions& options,
+                         const gp::IterationCallback& callback = {});
+
 Model trainModel(const io::Corpus& corpus, const std::vector<std::string>& clipIds, const aam::AamModel& aam,
                  const TrainOptions& options, const gp::IterationCallback& callback = {});
 

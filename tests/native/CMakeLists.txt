@@ -14,6 +14,7 @@ add_executable(mp_tests
   test_eval_metrics.cpp
   test_eval_trajectory.cpp
   test_eval_voice_puppetry.cpp
+  test_eval_protocol.cpp
   test_gp_sgplvm.cpp
   test_gp_predict.cpp
   test_gp_optimize.cpp

@@ -1,0 +1,386 @@
+#include "eval/protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "aam/shape.hpp"
+#include "eval/model_selection.hpp"
+#include "eval/sgplvm_method.hpp"
+#include "eval/significance.hpp"
+#include "synth/front_end.hpp"
+
+namespace mp::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Protocol name -> name() of the method in standardMethods().
+const std::vector<std::pair<std::string, std::string>>& baselineNames() {
+    static const std::vector<std::pair<std::string, std::string>> names = {
+        {"voice-puppetry", "voice-puppetry"}, {"mean", "mean-face"},          {"energy", "energy-regression"},
+        {"ridge", "ridge-regression"},        {"knn", "nearest-neighbour"}};
+    return names;
+}
+
+bool isSgplvm(const std::string& name) { return name == "sgplvm-a" || name == "sgplvm-b"; }
+
+// The baselines of standardMethods() (their validated settings) by protocol name.
+std::map<std::string, std::unique_ptr<AudioToVisual>> baselines(uint64_t seed) {
+    std::map<std::string, std::unique_ptr<AudioToVisual>> byName;
+    for (auto& m : standardMethods(seed)) {
+        const std::string name = m->name();
+        for (const auto& [protocolName, methodName] : baselineNames())
+            if (name == methodName) byName[protocolName] = std::move(m);
+    }
+    return byName;
+}
+
+Eigen::MatrixXd toDouble(const Eigen::MatrixXf& m) { return m.cast<double>(); }
+
+Scores scoresOf(const MethodScores& s) { return {s.rmsAam, s.lmdPx, s.mouthCorr, s.rmsDelta}; }
+
+io::Json matrixJson(const Eigen::MatrixXd& m) {
+    io::Json rows = io::Json::array();
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        io::Json row = io::Json::array();
+        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push(m(r, c));
+        rows.push(std::move(row));
+    }
+    return rows;
+}
+
+Eigen::MatrixXd matrixFromJson(const io::Json& j) {
+    const size_t rows = j.size(), cols = rows ? j[0].size() : 0;
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    for (size_t r = 0; r < rows; ++r) {
+        if (j[r].size() != cols) throw io::JsonError("ragged matrix in a run record");
+        for (size_t c = 0; c < cols; ++c) m(Eigen::Index(r), Eigen::Index(c)) = j[r][c].number();
+    }
+    return m;
+}
+
+std::vector<std::string> stringsFromJson(const io::Json& j) {
+    std::vector<std::string> out;
+    for (const auto& s : j.items()) out.push_back(s.string());
+    return out;
+}
+
+io::Json scoresListJson(const std::vector<std::pair<std::string, Scores>>& list) {
+    io::Json o = io::Json::object();
+    for (const auto& [name, s] : list) o.set(name, s.toJson());
+    return o;
+}
+
+std::vector<std::pair<std::string, Scores>> scoresListFromJson(const io::Json& j) {
+    std::vector<std::pair<std::string, Scores>> out;
+    for (const auto& [name, s] : j.members()) out.emplace_back(name, Scores::fromJson(s));
+    return out;
+}
+
+// Mean and sample standard deviation of the finite values.
+io::Json meanStd(const std::vector<double>& values) {
+    std::vector<double> v;
+    for (double x : values)
+        if (std::isfinite(x)) v.push_back(x);
+    double mean = kNaN, sd = kNaN;
+    if (!v.empty()) {
+        mean = 0;
+        for (double x : v) mean += x;
+        mean /= double(v.size());
+    }
+    if (v.size() >= 2) {
+        double ss = 0;
+        for (double x : v) ss += (x - mean) * (x - mean);
+        sd = std::sqrt(ss / double(v.size() - 1));
+    }
+    return io::Json::object({{"mean", mean}, {"std", sd}, {"n", int(v.size())}});
+}
+
+// Paired tests on the runs where both values are finite; null p-values with fewer than 2 pairs.
+io::Json pairedTests(const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> x, y;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (std::isfinite(a[i]) && std::isfinite(b[i])) x.push_back(a[i]), y.push_back(b[i]);
+    io::Json o = io::Json::object({{"pairs", int(x.size())}});
+    if (x.size() < 2) {
+        o.set("mean_difference", x.empty() ? kNaN : x[0] - y[0]);
+        o.set("t_test_p", io::Json());
+        o.set("wilcoxon_p", io::Json());
+        return o;
+    }
+    const PairedTest t = pairedTTest(x, y), w = wilcoxonSignedRank(x, y);
+    o.set("mean_difference", t.meanDifference);
+    o.set("t", t.statistic);
+    o.set("t_test_p", t.pTwoSided);
+    o.set("wilcoxon_w_plus", w.statistic);
+    o.set("wilcoxon_p", w.pTwoSided);
+    return o;
+}
+
+}  // namespace
+
+const std::vector<std::string>& protocolMethodNames() {
+    static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "voice-puppetry", "mean",
+                                                   "energy",   "ridge",    "knn"};
+    return names;
+}
+
+const std::vector<std::string>& protocolMetricNames() {
+    static const std::vector<std::string> names = {"rms_aam", "lmd_px", "mouth_corr", "rms_delta"};
+    return names;
+}
+
+void ProtocolConfig::validate() const {
+    if (runs < 1) throw std::invalid_argument("the protocol needs at least one run");
+    if (trainCount < 2) throw std::invalid_argument("the protocol needs at least 2 training clips (validation)");
+    if (testCount < 1) throw std::invalid_argument("the protocol needs at least one test clip");
+    if (methods.empty()) throw std::invalid_argument("no methods to evaluate");
+    for (size_t i = 0; i < methods.size(); ++i) {
+        const auto& all = protocolMethodNames();
+        if (std::find(all.begin(), all.end(), methods[i]) == all.end())
+            throw std::invalid_argument("unknown method '" + methods[i] + "' (known: sgplvm-a, sgplvm-b, "
+                                        "voice-puppetry, mean, energy, ridge, knn)");
+        if (std::find(methods.begin(), methods.begin() + long(i), methods[i]) != methods.begin() + long(i))
+            throw std::invalid_argument("method '" + methods[i] + "' is listed twice");
+    }
+    if (refineIterations < 0) throw std::invalid_argument("refinement iterations must be >= 0");
+    sgplvm.sgplvm.validate();
+}
+
+io::Json ProtocolConfig::toJson() const {
+    const gp::SgplvmConfig& g = sgplvm.sgplvm;
+    io::Json sg = io::Json::object({{"latent_dim", g.latentDim},
+                                    {"approx", gp::approxName(g.approx)},
+                                    {"inducing", g.numInducing},
+                                    {"dynamics", g.dynamics},
+                                    {"dynamics_inducing", g.dynamicsInducing},
+                                    {"mlp_hidden", g.mlpHidden},
+                                    {"past", g.past},
+                                    {"future", g.future},
+                                    {"iterations", g.maxIterations},
+                                    {"optimizer", gp::optimizerName(g.optimizer)},
+                                    {"hmm_states", sgplvm.hmmStates},
+                                    {"min_segment", sgplvm.minSegment},
+                                    {"refine_iterations", refineIterations}});
+    return io::Json::object({{"runs", runs},
+                             {"train", trainCount},
+                             {"test", testCount},
+                             {"seed", (unsigned long long)seed},
+                             {"methods", io::Json::arrayOf(methods)},
+                             {"sgplvm", std::move(sg)}});
+}
+
+std::vector<std::string> evaluableClips(const io::Corpus& corpus, int minSegment) {
+    std::vector<std::string> ids;
+    for (const auto& c : corpus.clips) {
+        if (c.mfcc.rows() != c.frames() || c.aam.rows() != c.frames()) continue;
+        int run = 0, longest = 0;
+        for (uint8_t u : c.usable) longest = std::max(longest, run = u ? run + 1 : 0);
+        if (longest >= minSegment) ids.push_back(c.id);
+    }
+    return ids;
+}
+
+std::vector<RunSplit> protocolSplits(const std::vector<std::string>& clips, const ProtocolConfig& config) {
+    std::vector<RunSplit> splits;
+    for (int r = 0; r < config.runs; ++r) {
+        RunSplit s;
+        s.index = r;
+        s.seed = config.seed + uint64_t(r);
+        const TrainTestSplit idx = repeatedRandomSplits(clips.size(), 1, config.trainCount, config.testCount, s.seed)[0];
+        for (size_t i : idx.train) s.train.push_back(clips[i]);
+        for (size_t i : idx.test) s.test.push_back(clips[i]);
+        splits.push_back(std::move(s));
+    }
+    return splits;
+}
+
+double Scores::metric(const std::string& name) const {
+    if (name == "rms_aam") return rmsAam;
+    if (name == "lmd_px") return lmdPx;
+    if (name == "mouth_corr") return mouthCorr;
+    if (name == "rms_delta") return rmsDelta;
+    throw std::invalid_argument("unknown metric '" + name + "'");
+}
+
+io::Json Scores::toJson() const {
+    return io::Json::object({{"rms_aam", rmsAam}, {"lmd_px", lmdPx}, {"mouth_corr", mouthCorr}, {"rms_delta", rmsDelta}});
+}
+
+Scores Scores::fromJson(const io::Json& j) {
+    return {j.at("rms_aam").number(), j.at("lmd_px").number(), j.at("mouth_corr").number(),
+            j.at("rms_delta").number()};
+}
+
+const Scores* RunResult::find(const std::string& method) const {
+    for (const auto& [name, s] : methods)
+        if (name == method) return &s;
+    return nullptr;
+}
+
+io::Json RunResult::resultsEntry() const {
+    return io::Json::object({{"seed", (unsigned long long)split.seed},
+                             {"train", io::Json::arrayOf(split.train)},
+                             {"test", io::Json::arrayOf(split.test)},
+                             {"methods", scoresListJson(methods)}});
+}
+
+io::Json RunResult::toJson() const {
+    io::Json j = resultsEntry();
+    j.set("index", split.index);
+    io::Json n = io::Json::object();
+    for (const auto& [k, v] : notes) n.set(k, v);
+    j.set("notes", std::move(n));
+    io::Json ex = io::Json::object({{"clip", exampleClip}});
+    io::Json preds = io::Json::object();
+    for (const auto& [name, m] : examplePredictions) preds.set(name, matrixJson(m));
+    ex.set("predicted_aam", std::move(preds));
+    j.set("example", std::move(ex));
+    if (!strangers.empty()) j.set("strangers", scoresListJson(strangers));
+    return j;
+}
+
+RunResult RunResult::fromJson(const io::Json& j) {
+    RunResult r;
+    r.split.index = int(j.at("index").number());
+    r.split.seed = uint64_t(j.at("seed").number());
+    r.split.train = stringsFromJson(j.at("train"));
+    r.split.test = stringsFromJson(j.at("test"));
+    r.methods = scoresListFromJson(j.at("methods"));
+    for (const auto& [k, v] : j.at("notes").members()) r.notes[k] = v.string();
+    const io::Json& ex = j.at("example");
+    r.exampleClip = ex.at("clip").string();
+    for (const auto& [name, m] : ex.at("predicted_aam").members()) r.examplePredictions[name] = matrixFromJson(m);
+    if (j.has("strangers")) r.strangers = scoresListFromJson(j.at("strangers"));
+    return r;
+}
+
+EvalSequence evalSequenceOf(const io::CorpusClip& clip, const audio::RunningCmvnParams& cmvn,
+                            const aam::AamModel& aam) {
+    if (clip.mfcc.rows() != clip.frames())
+        throw std::invalid_argument("clip '" + clip.id + "' has no MFCC features in the corpus");
+    EvalSequence s;
+    s.audio = toDouble(synth::normalizeRaw(clip.mfcc, cmvn));
+    s.visual = toDouble(clip.aam);
+    // Predicted landmarks come at the AAM's reference pose; the tracked ones
+    // are brought there too (similarity alignment per frame), so that LMD
+    // measures the face's shape, not the head's motion.
+    s.landmarks = toDouble(clip.landmarks);
+    for (Eigen::Index t = 0; t < clip.frames(); ++t) {
+        if (!clip.usable[size_t(t)]) continue;
+        const aam::Shape tracked = clip.landmarks.row(t).transpose();
+        s.landmarks.row(t) = aam::alignSimilarity(tracked, aam.meanShape()).apply(tracked).cast<double>().transpose();
+    }
+    s.usable = clip.usable;
+    if (s.visual.rows() != s.audio.rows())
+        throw std::invalid_argument("clip '" + clip.id + "' has no AAM parameters in the corpus (add them with "
+                                    "`mouthpiece aam project`)");
+    return s;
+}
+
+RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::AamModel& aam,
+                   const ProtocolConfig& config, const io::Corpus* strangers,
+                   const std::function<void(const std::string&)>& onMethodDone) {
+    config.validate();
+    // The running normaliser's prior from this run's training clips only.
+    const audio::RunningCmvnParams cmvn = synth::cmvnPrior(corpus, split.train);
+    const synth::TrainingSequences seqs =
+        synth::trainingSequences(corpus, split.train, cmvn, config.sgplvm.minSegment);
+    std::vector<EvalSequence> train(seqs.audio.size());
+    for (size_t i = 0; i < train.size(); ++i)
+        train[i].audio = toDouble(seqs.audio[i]), train[i].visual = toDouble(seqs.visual[i]);
+    std::vector<EvalSequence> test, strangerSeqs;
+    for (const auto& id : split.test) {
+        const io::CorpusClip* clip = corpus.find(id);
+        if (!clip) throw std::invalid_argument("test clip '" + id + "' is not in the corpus");
+        test.push_back(evalSequenceOf(*clip, cmvn, aam));
+    }
+    if (strangers)
+        for (const auto& clip : strangers->clips) strangerSeqs.push_back(evalSequenceOf(clip, cmvn, aam));
+    const LandmarkReconstruction reconstruct = [&aam](const Eigen::VectorXf& c) { return aam.shapeFromParams(c); };
+
+    RunResult result;
+    result.split = split;
+    result.exampleClip = split.test.front();
+    auto keep = [&](const std::string& name, const AudioToVisual& method, const MethodScores& s) {
+        result.methods.emplace_back(name, scoresOf(s));
+        result.examplePredictions[name] = s.predicted.front();
+        if (!strangerSeqs.empty()) result.strangers.emplace_back(name, scoresOf(scoreMethod(method, strangerSeqs, reconstruct)));
+        if (onMethodDone) onMethodDone(name);
+    };
+
+    SgplvmMethod::Options sgOptions{config.sgplvm, {}};
+    sgOptions.training.sgplvm.seed = split.seed;
+    sgOptions.synthesis.refineIterations = config.refineIterations;
+    SgplvmMethod sgplvm(aam, sgOptions);
+    auto others = baselines(split.seed);
+    for (const auto& name : config.methods) {
+        if (isSgplvm(name)) {
+            // One trained model serves both initialisations.
+            if (!sgplvm.trained()) {
+                std::vector<Eigen::MatrixXd> audio, visual;
+                for (const auto& s : train) audio.push_back(s.audio), visual.push_back(s.visual);
+                sgplvm.train(audio, visual);
+                result.notes["sgplvm"] = "trained in " + std::to_string(int(sgplvm.trainingSeconds())) + " s on " +
+                                         std::to_string(seqs.frames) + " frames, final objective " +
+                                         sgplvm.model().info.at("final_objective");
+            }
+            sgplvm.setInit(name == "sgplvm-a" ? synth::LatentInit::BackConstraint : synth::LatentInit::Hmm);
+            keep(name, sgplvm, scoreMethod(sgplvm, test, reconstruct));
+            continue;
+        }
+        AudioToVisual& method = *others.at(name);
+        const MethodScores s = evaluateMethod(method, train, test, reconstruct);
+        if (const auto* v = dynamic_cast<const ValidatedModel*>(&method)) result.notes[name] = v->chosenLabel();
+        keep(name, method, s);
+    }
+    return result;
+}
+
+io::Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& config) {
+    io::Json methods = io::Json::object(), tests = io::Json::object();
+    auto series = [&](const std::string& method, const std::string& metric) {
+        std::vector<double> v;
+        for (const auto& r : runs) {
+            const Scores* s = r.find(method);
+            v.push_back(s ? s->metric(metric) : kNaN);
+        }
+        return v;
+    };
+    for (const auto& m : config.methods) {
+        io::Json perMetric = io::Json::object();
+        for (const auto& metric : protocolMetricNames()) perMetric.set(metric, meanStd(series(m, metric)));
+        methods.set(m, std::move(perMetric));
+    }
+    for (const auto& a : config.methods) {
+        if (!isSgplvm(a)) continue;
+        for (const auto& b : config.methods) {
+            if (b == a) continue;
+            io::Json perMetric = io::Json::object();
+            for (const auto& metric : protocolMetricNames())
+                perMetric.set(metric, pairedTests(series(a, metric), series(b, metric)));
+            tests.set(a + " vs " + b, std::move(perMetric));
+        }
+    }
+    io::Json summary = io::Json::object({{"runs_finished", int(runs.size())},
+                                         {"protocol", config.toJson()},
+                                         {"methods", std::move(methods)},
+                                         {"paired_tests", std::move(tests)}});
+    for (const auto& r : runs)
+        if (!r.strangers.empty()) {
+            summary.set("strangers", io::Json::object({{"models_of_run", r.split.index},
+                                                       {"methods", scoresListJson(r.strangers)}}));
+            break;
+        }
+    return summary;
+}
+
+io::Json resultsJson(const std::vector<RunResult>& runs, const ProtocolConfig& config) {
+    io::Json list = io::Json::array();
+    for (const auto& r : runs) list.push(r.resultsEntry());
+    return io::Json::object({{"runs", std::move(list)}, {"summary", summarize(runs, config)}});
+}
+
+}  // namespace mp::eval

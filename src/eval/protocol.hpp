@@ -1,0 +1,98 @@
+#pragma once
+// The paper's evaluation protocol on a corpus (sec. 4.3): repeated random
+// subsampling of disjoint training and test clips; every method trained on
+// the same training clips and scored on the same test clips (evaluate.hpp);
+// the audio of every method is the raw corpus MFCC through the running CMVN
+// whose prior comes from that run's training clips, as a trained model file
+// would normalise it. Runs are independent, so they run in parallel, and each
+// finished run is kept in its own file so that an interrupted evaluation
+// resumes where it stopped.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aam/model.hpp"
+#include "eval/evaluate.hpp"
+#include "io/corpus.hpp"
+#include "io/json.hpp"
+#include "synth/synthesizer.hpp"
+#include "synth/train.hpp"
+
+namespace mp::eval {
+
+// Methods of the comparison by their protocol names:
+// sgplvm-a, sgplvm-b, voice-puppetry, mean, energy, ridge, knn.
+const std::vector<std::string>& protocolMethodNames();
+// The four scores of every method (evaluate.hpp), as named in results.json.
+const std::vector<std::string>& protocolMetricNames();  // rms_aam, lmd_px, mouth_corr, rms_delta
+
+struct ProtocolConfig {
+    int runs = 10;
+    size_t trainCount = 50, testCount = 20;
+    uint64_t seed = 1;  // run r uses seed + r for its split and every method's own randomness
+    std::vector<std::string> methods = protocolMethodNames();
+    synth::TrainOptions sgplvm;   // SGPLVM A and B share one trained model per run
+    int refineIterations = 20;    // eq. 9 refinement at synthesis
+    void validate() const;        // throws std::invalid_argument naming the problem
+    io::Json toJson() const;      // the settings, for results.json
+};
+
+// Clips that can take part: MFCC and AAM parameters present and at least one
+// training segment of sgplvm.minSegment usable frames. Corpus order.
+std::vector<std::string> evaluableClips(const io::Corpus& corpus, int minSegment);
+
+struct RunSplit {
+    int index = 0;
+    uint64_t seed = 0;
+    std::vector<std::string> train, test;  // clip ids, disjoint
+};
+// Run r draws its clips with seed + r alone, so any run can be redone from its seed.
+std::vector<RunSplit> protocolSplits(const std::vector<std::string>& clips, const ProtocolConfig& config);
+
+struct Scores {
+    double rmsAam = 0, lmdPx = 0, mouthCorr = 0, rmsDelta = 0;  // NaN where undefined
+    double metric(const std::string& name) const;               // by protocolMetricNames() name
+    io::Json toJson() const;
+    static Scores fromJson(const io::Json& j);
+};
+
+struct RunResult {
+    RunSplit split;
+    std::vector<std::pair<std::string, Scores>> methods;  // in ProtocolConfig::methods order
+    std::map<std::string, std::string> notes;  // per method: setting chosen on validation, training time
+    // The first test clip's predicted AAM parameters per method (figures of the report).
+    std::string exampleClip;
+    std::map<std::string, Eigen::MatrixXd> examplePredictions;
+    // Run 0 only, with a strangers corpus: the same scores on the strangers' clips.
+    std::vector<std::pair<std::string, Scores>> strangers;
+
+    const Scores* find(const std::string& method) const;
+    io::Json toJson() const;  // the run record kept under OUT/runs/
+    static RunResult fromJson(const io::Json& j);
+    io::Json resultsEntry() const;  // {"seed", "train", "test", "methods"} of results.json
+};
+
+// Trains and scores every configured method on one split. `strangers`
+// (optional) are scored by the same trained methods; `onMethodDone` is
+// called after each method (progress).
+RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::AamModel& aam,
+                   const ProtocolConfig& config, const io::Corpus* strangers,
+                   const std::function<void(const std::string& method)>& onMethodDone = {});
+
+// Mean and standard deviation (n - 1) over runs of each method's metrics and
+// paired tests (t-test, Wilcoxon signed-rank) of each SGPLVM variant against
+// every other method, per metric; with the run-0 strangers' scores.
+io::Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& config);
+
+// {"runs": [...], "summary": {...}} with the protocol settings under summary.protocol.
+io::Json resultsJson(const std::vector<RunResult>& runs, const ProtocolConfig& config);
+
+// A test sequence: the clip's raw MFCC normalised from its first frame with
+// `cmvn`, its AAM parameters, usable flags and tracked landmarks aligned
+// (similarity, per frame) to the AAM's mean shape, where the landmarks of
+// predicted parameters are.
+EvalSequence evalSequenceOf(const io::CorpusClip& clip, const audio::RunningCmvnParams& cmvn,
+                            const aam::AamModel& aam);
+
+}  // namespace mp::eval

@@ -1,0 +1,39 @@
+#pragma once
+// The shared GP-LVM (Deena & Galata) as a method of the comparison: trained
+// on the given normalised audio and visual sequences exactly as a model file
+// is (synth::modelFromSequences), predicting with offline synthesis from
+// either initialisation of the paper. One training serves both: setInit()
+// switches SGPLVM A (back-constraint) and B (Viterbi over latent states).
+#include "eval/audio_to_visual.hpp"
+#include "synth/synthesizer.hpp"
+#include "synth/train.hpp"
+
+namespace mp::eval {
+
+class SgplvmMethod : public AudioToVisual {
+public:
+    struct Options {
+        synth::TrainOptions training;  // SGPLVM configuration, Viterbi states
+        synth::SynthOptions synthesis;  // initialisation, refinement iterations
+    };
+    // The AAM goes into the model so predictions have landmarks too.
+    SgplvmMethod(aam::AamModel aam, Options options);
+
+    void train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) override;
+    Eigen::MatrixXd predict(const Eigen::MatrixXd& audio) const override;
+    // "sgplvm-a" or "sgplvm-b", after the current initialisation.
+    std::string name() const override;
+
+    void setInit(synth::LatentInit init) { options_.synthesis.init = init; }
+    bool trained() const { return trained_; }
+    const synth::Model& model() const;  // throws std::logic_error before train()
+    double trainingSeconds() const { return trainingSeconds_; }
+
+private:
+    Options options_;
+    synth::Model model_;
+    bool trained_ = false;
+    double trainingSeconds_ = 0;
+};
+
+}  // namespace mp::eval

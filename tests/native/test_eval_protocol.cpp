@@ -1,0 +1,219 @@
+// The evaluation protocol end to end on real data, reduced: a corpus of 8
+// GRID s1 clips built here (dlib landmarks, MFCC), a small AAM trained on
+// them, the clips projected onto it, then one run of every method on 6
+// training and 2 test clips, with 2 clips of other speakers as strangers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "aam/corpus_aam.hpp"
+#include "eval/protocol_runner.hpp"
+#include "eval/report.hpp"
+#include "face/corpus_builder.hpp"
+#include "io/atomic_file.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+using mp::io::Json;
+
+std::string gridMulti(const std::string& id) { return mp::test::sharedDir() + "/data/grid-multi/" + id + ".mpg"; }
+
+mp::io::Corpus buildCorpus(const std::vector<std::string>& videos) {
+    mp::face::CorpusBuildOptions options;
+    options.cacheDir = mp::test::tempPath("eval-protocol-landmarks");
+    mp::face::CorpusBuildReport report;
+    return mp::face::buildCorpus(videos, options, report);
+}
+
+void project(mp::io::Corpus& corpus, const mp::aam::AamModel& aam) {
+    for (auto& clip : corpus.clips)
+        clip.aam = mp::aam::clipParams(aam, clip, mp::aam::readVideoFrames(clip.source),
+                                       mp::aam::ParamSource::Projection, nullptr);
+}
+
+struct Fixture {
+    mp::io::Corpus corpus, strangers;
+    mp::aam::AamModel aam;
+};
+
+const Fixture& fixture() {
+    static const Fixture f = [] {
+        Fixture f;
+        std::vector<std::string> videos;
+        for (const char* id : {"bbaf2n", "bbaf3s", "bbaf4p", "bbaf5a", "bbal6n", "bbal7s", "bbal9a", "bbas1s"})
+            videos.push_back(mp::test::gridS1(id));
+        f.corpus = buildCorpus(videos);
+        f.strangers = buildCorpus({gridMulti("brbk7n"), gridMulti("lbax4n")});
+        mp::aam::CorpusTrainOptions options;
+        options.textureFrames = 300;
+        options.backgroundFrames = 8;
+        std::vector<std::string> ids;
+        for (const auto& c : f.corpus.clips) ids.push_back(c.id);
+        f.aam = mp::aam::trainFromCorpus(f.corpus, ids, options);
+        project(f.corpus, f.aam);
+        project(f.strangers, f.aam);
+        return f;
+    }();
+    return f;
+}
+
+mp::eval::ProtocolConfig reducedConfig() {
+    mp::eval::ProtocolConfig c;
+    c.runs = 1;
+    c.trainCount = 6;
+    c.testCount = 2;
+    c.sgplvm.sgplvm.maxIterations = 200;
+    c.sgplvm.sgplvm.numInducing = 40;
+    c.sgplvm.sgplvm.dynamicsInducing = 20;
+    c.sgplvm.sgplvm.mlpInitIterations = 300;
+    c.sgplvm.hmmStates = 100;
+    c.refineIterations = 20;
+    return c;
+}
+
+std::string readText(const std::string& path) {
+    const auto bytes = mp::io::readFile(path);
+    return std::string(bytes.begin(), bytes.end());
+}
+
+}  // namespace
+
+TEST(EvalProtocol, ReducedProtocolOnRealClips) {
+    const Fixture& f = fixture();
+    ASSERT_EQ(f.corpus.clips.size(), 8u);
+    const auto config = reducedConfig();
+    const std::string out = mp::test::tempPath("eval-protocol-out");
+    std::filesystem::remove_all(out);
+    int updates = 0;
+    const mp::eval::ProtocolInputs inputs{f.corpus, f.aam, &f.strangers};
+    auto write = [&](const std::vector<mp::eval::RunResult>& runs) {
+        ++updates;
+        const Json results = mp::eval::resultsJson(runs, config);
+        mp::io::writeFileAtomic(out + "/results.json", results.dump(1));
+        mp::io::writeFileAtomic(out + "/report.html",
+                                mp::eval::reportHtml({runs, config, results.at("summary"), f.corpus, f.aam, &f.strangers}));
+    };
+    const auto runs = mp::eval::runProtocol(inputs, config, out, write);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(updates, 1);
+
+    // results.json: the split, every method with every metric.
+    const Json results = Json::parse(readText(out + "/results.json"));
+    const Json& run = results.at("runs")[0];
+    EXPECT_EQ(run.at("seed").number(), 1);
+    ASSERT_EQ(run.at("train").size(), 6u);
+    ASSERT_EQ(run.at("test").size(), 2u);
+    for (const auto& t : run.at("test").items())
+        for (const auto& tr : run.at("train").items()) EXPECT_NE(t.string(), tr.string());
+    const Json& m = run.at("methods");
+    ASSERT_EQ(m.size(), mp::eval::protocolMethodNames().size());
+    for (const auto& name : mp::eval::protocolMethodNames())
+        for (const auto& metric : mp::eval::protocolMetricNames()) {
+            if (name == "mean" && metric == "mouth_corr") continue;
+            EXPECT_TRUE(std::isfinite(m.at(name).at(metric).number())) << name << " " << metric;
+        }
+    auto score = [&](const char* method, const char* metric) { return m.at(method).at(metric).number(); };
+
+    // Real properties: a mouth that does not move has no correlation (null);
+    // regression from speech beats it, and every speech-driven method follows
+    // the tracked mouth. (With 6 training clips the SGPLVM does not beat the
+    // mean face on rms_aam -- measured 119.4 vs 111.9 for A -- so that is left
+    // to the full protocol.)
+    EXPECT_TRUE(m.at("mean").at("mouth_corr").isNull());
+    EXPECT_LT(score("ridge", "rms_aam"), score("mean", "rms_aam"));
+    EXPECT_LT(score("ridge", "lmd_px"), score("mean", "lmd_px"));
+    for (const char* method : {"ridge", "sgplvm-a", "sgplvm-b", "voice-puppetry"})
+        EXPECT_GT(score(method, "mouth_corr"), 0.3) << method;
+    // Landmarks are compared at the AAM's reference pose: errors of a pixel or two, not head motion.
+    for (const auto& name : mp::eval::protocolMethodNames()) EXPECT_LT(score(name.c_str(), "lmd_px"), 5.0) << name;
+
+    // Summary: the protocol settings, mean per method, paired tests undefined with one run.
+    const Json& summary = results.at("summary");
+    EXPECT_EQ(summary.at("protocol").at("sgplvm").at("iterations").number(), 200);
+    EXPECT_DOUBLE_EQ(summary.at("methods").at("ridge").at("rms_aam").at("mean").number(), score("ridge", "rms_aam"));
+    EXPECT_TRUE(summary.at("paired_tests").at("sgplvm-a vs voice-puppetry").at("rms_aam").at("t_test_p").isNull());
+    // Strangers: scored by run 0's methods; a still face never correlates.
+    const Json& strangers = summary.at("strangers").at("methods");
+    EXPECT_EQ(strangers.size(), m.size());
+    EXPECT_TRUE(strangers.at("mean").at("mouth_corr").isNull());
+    EXPECT_TRUE(std::isfinite(strangers.at("ridge").at("mouth_corr").number()));
+
+    // The report stands alone: charts inline, frames as data URIs, nothing fetched.
+    const std::string html = readText(out + "/report.html");
+    EXPECT_NE(html.find("<svg"), std::string::npos);
+    EXPECT_NE(html.find("src='data:image/png;base64,"), std::string::npos);
+    EXPECT_EQ(html.find("src='http"), std::string::npos);
+    EXPECT_EQ(html.find("<link"), std::string::npos);
+    EXPECT_EQ(html.find("<script"), std::string::npos);
+    EXPECT_NE(html.find("not comparable"), std::string::npos);
+
+    // Resuming: the finished run is loaded, not redone.
+    const std::string runFile = out + "/runs/run-00.json";
+    const auto stamp = std::filesystem::last_write_time(runFile);
+    updates = 0;
+    const auto again = mp::eval::runProtocol(inputs, config, out, write);
+    EXPECT_EQ(std::filesystem::last_write_time(runFile), stamp);
+    EXPECT_EQ(updates, 1);  // the loaded runs, once
+    ASSERT_EQ(again.size(), 1u);
+    EXPECT_EQ(again[0].toJson().dump(), runs[0].toJson().dump());
+}
+
+TEST(EvalProtocol, SplitsAreSeededDisjointAndReproducible) {
+    std::vector<std::string> clips;
+    for (int i = 0; i < 30; ++i) clips.push_back("c" + std::to_string(i));
+    mp::eval::ProtocolConfig c;
+    c.runs = 3, c.trainCount = 10, c.testCount = 5, c.seed = 7;
+    const auto a = mp::eval::protocolSplits(clips, c);
+    ASSERT_EQ(a.size(), 3u);
+    for (const auto& s : a) {
+        EXPECT_EQ(s.seed, 7u + uint64_t(s.index));
+        for (const auto& t : s.test) EXPECT_EQ(std::count(s.train.begin(), s.train.end(), t), 0);
+    }
+    EXPECT_NE(a[0].train, a[1].train);
+    // Run 2 alone, from its own seed, is the same draw.
+    c.seed = 9, c.runs = 1;
+    EXPECT_EQ(mp::eval::protocolSplits(clips, c)[0].train, a[2].train);
+    c.trainCount = 26;
+    EXPECT_THROW(mp::eval::protocolSplits(clips, c), std::invalid_argument);
+}
+
+TEST(EvalProtocol, BadConfigurationIsNamed) {
+    mp::eval::ProtocolConfig c;
+    c.methods = {"ridge", "telepathy"};
+    try {
+        c.validate();
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("telepathy"), std::string::npos);
+    }
+    c.methods = {"ridge", "ridge"};
+    EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(Json, RoundTripsAndRejectsBadText) {
+    const Json j = Json::object({{"a", 1.5}, {"b", Json::arrayOf(std::vector<std::string>{"x", "y\"z"})},
+                                 {"nan", std::nan("")}, {"t", true}, {"u", "\xc3\xa9\n"}});
+    for (int indent : {0, 2}) {
+        const Json k = Json::parse(j.dump(indent));
+        EXPECT_EQ(k.dump(), j.dump());
+        EXPECT_EQ(k.at("b")[1].string(), "y\"z");
+        EXPECT_TRUE(std::isnan(k.at("nan").number()));  // written as null
+    }
+    EXPECT_EQ(Json::parse("\"\\u00e9\"").string(), "\xc3\xa9");
+    EXPECT_EQ(Json::parse(" [1e3, -0.25] ")[0].number(), 1000);
+    for (const char* bad : {"", "{", "[1,]", "{\"a\":1,\"a\":2}", "01x", "\"abc", "[1] 2", "nul"})
+        EXPECT_THROW(Json::parse(bad), mp::io::JsonError) << bad;
+    EXPECT_THROW(j.at("missing"), mp::io::JsonError);
+    EXPECT_THROW(j.at("a").string(), mp::io::JsonError);
+}
+
+TEST(Report, Base64MatchesRfc4648) {
+    auto b = [](const std::string& s) { return mp::eval::base64(std::vector<uint8_t>(s.begin(), s.end())); };
+    EXPECT_EQ(b(""), "");
+    EXPECT_EQ(b("f"), "Zg==");
+    EXPECT_EQ(b("fo"), "Zm8=");
+    EXPECT_EQ(b("foo"), "Zm9v");
+    EXPECT_EQ(b("foobar"), "Zm9vYmFy");
+}
