@@ -133,23 +133,24 @@ std::string trajectoryChart(const Eigen::VectorXd& truth, const Eigen::VectorXd&
     return s;
 }
 
-// The face region of the AAM's frame, with a margin.
+// The lower face of the AAM's frame (jaw width, nose to chin, with a margin),
+// where the articulation is.
 struct Box {
     int x, y, w, h;
 };
-Box faceBox(const aam::AamModel& aam) {
+Box lowerFaceBox(const aam::AamModel& aam) {
     const aam::Shape& s = aam.meanShape();
-    float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
-    for (Eigen::Index i = 0; i + 1 < s.size(); i += 2)
-        x0 = std::min(x0, s[i]), x1 = std::max(x1, s[i]), y0 = std::min(y0, s[i + 1]), y1 = std::max(y1, s[i + 1]);
-    const float mx = 0.12f * (x1 - x0), my = 0.12f * (y1 - y0);
+    auto x = [&](int p) { return s[2 * p]; };
+    auto y = [&](int p) { return s[2 * p + 1]; };
+    const float x0 = x(3), x1 = x(13), y0 = y(29), y1 = y(8);  // jaw sides, nose bridge, chin
+    const float mx = 0.1f * (x1 - x0), my = 0.1f * (y1 - y0);
     return {int(x0 - mx), int(y0 - my), int(x1 - x0 + 2 * mx), int(y1 - y0 + 2 * my)};
 }
 
 std::string pngUri(const aam::Image& img) { return "data:image/png;base64," + base64(aam::encodePng(img)); }
 
 std::string framesRow(const aam::AamModel& aam, const Eigen::MatrixXd& params, const std::vector<Eigen::Index>& frames) {
-    const Box b = faceBox(aam);
+    const Box b = lowerFaceBox(aam);
     std::vector<aam::Image> tiles;
     for (Eigen::Index t : frames)
         tiles.push_back(aam::crop(aam.render(Eigen::VectorXf(params.row(t).transpose().cast<float>())), b.x, b.y, b.w, b.h));
@@ -249,7 +250,7 @@ std::string exampleSection(const ReportInputs& in) {
         frames.push_back(usable[size_t((0.1 + 0.8 * k / (count - 1)) * double(usable.size() - 1))]);
     s += "<h3>Rendered frames (the paper's Fig. 4)</h3><p>Frames ";
     for (size_t k = 0; k < frames.size(); ++k) s += (k ? ", " : "") + std::to_string(frames[k]);
-    s += " of the sentence, rendered by the AAM from the parameters at the reference pose. Top row: the truth (the "
+    s += " of the sentence, rendered by the AAM from the parameters at the reference pose (lower face). Top row: the truth (the "
          "AAM reconstruction of the tracked face); then each method from the audio alone.</p><table class='frames'>";
     s += "<tr><td>truth</td><td><img src='" + framesRow(in.aam, clip->aam.cast<double>(), frames) + "'></td></tr>";
     for (const auto& m : in.config.methods)
