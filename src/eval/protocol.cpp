@@ -281,8 +281,7 @@ EvalSequence evalSequenceOf(const io::CorpusClip& clip, const audio::RunningCmvn
 }
 
 RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::AamModel& aam,
-                   const ProtocolConfig& config, const io::Corpus* strangers,
-                   const std::function<void(const std::string&)>& onMethodDone) {
+                   const ProtocolConfig& config, const io::Corpus* strangers, const RunHooks& hooks) {
     config.validate();
     // The running normaliser's prior from this run's training clips only.
     const audio::RunningCmvnParams cmvn = synth::cmvnPrior(corpus, split.train);
@@ -308,10 +307,10 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
         result.methods.emplace_back(name, scoresOf(s));
         result.examplePredictions[name] = s.predicted.front();
         if (!strangerSeqs.empty()) result.strangers.emplace_back(name, scoresOf(scoreMethod(method, strangerSeqs, reconstruct)));
-        if (onMethodDone) onMethodDone(name);
+        if (hooks.onMethodDone) hooks.onMethodDone(name);
     };
 
-    SgplvmMethod::Options sgOptions{config.sgplvm, {}};
+    SgplvmMethod::Options sgOptions{config.sgplvm, {}, hooks.onSgplvmIteration};
     sgOptions.training.sgplvm.seed = split.seed;
     sgOptions.synthesis.refineIterations = config.refineIterations;
     SgplvmMethod sgplvm(aam, sgOptions);
@@ -357,7 +356,7 @@ io::Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& con
     for (const auto& a : config.methods) {
         if (!isSgplvm(a)) continue;
         for (const auto& b : config.methods) {
-            if (b == a) continue;
+            if (b == a || (a == "sgplvm-b" && b == "sgplvm-a" && tests.has("sgplvm-a vs sgplvm-b"))) continue;
             io::Json perMetric = io::Json::object();
             for (const auto& metric : protocolMetricNames())
                 perMetric.set(metric, pairedTests(series(a, metric), series(b, metric)));

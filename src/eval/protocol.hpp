@@ -73,16 +73,21 @@ struct RunResult {
     io::Json resultsEntry() const;  // {"seed", "train", "test", "methods"} of results.json
 };
 
+// Progress of one run: after each method, and every SGPLVM training iteration.
+struct RunHooks {
+    std::function<void(const std::string& method)> onMethodDone;
+    gp::IterationCallback onSgplvmIteration;
+};
+
 // Trains and scores every configured method on one split. `strangers`
-// (optional) are scored by the same trained methods; `onMethodDone` is
-// called after each method (progress).
+// (optional) are scored by the same trained methods.
 RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::AamModel& aam,
-                   const ProtocolConfig& config, const io::Corpus* strangers,
-                   const std::function<void(const std::string& method)>& onMethodDone = {});
+                   const ProtocolConfig& config, const io::Corpus* strangers, const RunHooks& hooks = {});
 
 // Mean and standard deviation (n - 1) over runs of each method's metrics and
 // paired tests (t-test, Wilcoxon signed-rank) of each SGPLVM variant against
-// every other method, per metric; with the run-0 strangers' scores.
+// every other method (A against B once), per metric; with the run-0
+// strangers' scores.
 io::Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& config);
 
 // {"runs": [...], "summary": {...}} with the protocol settings under summary.protocol.

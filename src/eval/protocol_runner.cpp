@@ -1,5 +1,6 @@
 #include "eval/protocol_runner.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -70,8 +71,15 @@ std::vector<RunResult> runProtocol(const ProtocolInputs& inputs, const ProtocolC
     parallelFor(pending.size(), [&](size_t k) {
         const RunSplit& split = splits[pending[k]];
         const io::Corpus* strangers = split.index == 0 ? inputs.strangers : nullptr;
-        RunResult r = runSplit(split, inputs.corpus, inputs.aam, config, strangers,
-                               [&](const std::string&) { progress.advance(); });
+        RunHooks hooks;
+        hooks.onMethodDone = [&](const std::string&) { progress.advance(); };
+        // SGPLVM training is the long step: a line every 10% of it.
+        const int every = std::max(1, config.sgplvm.sgplvm.maxIterations / 10);
+        hooks.onSgplvmIteration = [&](const gp::IterationInfo& it) {
+            if (it.iteration % every == 0)
+                progress.note("run " + std::to_string(split.index) + " sgplvm: " + gp::describe(it));
+        };
+        RunResult r = runSplit(split, inputs.corpus, inputs.aam, config, strangers, hooks);
         io::writeFileAtomic(runPath(outDir, split.index), r.toJson().dump(1) + "\n");
         std::lock_guard<std::mutex> lock(mu);
         const Scores* a = r.find(config.methods.front());

@@ -23,7 +23,8 @@ SgplvmMethod::SgplvmMethod(aam::AamModel aam, Options options) : options_(std::m
 void SgplvmMethod::train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) {
     requireTrainingPairs(name(), audio, visual);
     const auto start = std::chrono::steady_clock::now();
-    synth::Model m = synth::modelFromSequences(toFloat(audio), toFloat(visual), model_.aam, options_.training);
+    synth::Model m = synth::modelFromSequences(toFloat(audio), toFloat(visual), model_.aam, options_.training,
+                                                    options_.onIteration);
     trainingSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     model_ = std::move(m);
     trained_ = true;

@@ -15,6 +15,7 @@ public:
     struct Options {
         synth::TrainOptions training;  // SGPLVM configuration, Viterbi states
         synth::SynthOptions synthesis;  // initialisation, refinement iterations
+        gp::IterationCallback onIteration;  // sees every training iteration (progress)
     };
     // The AAM goes into the model so predictions have landmarks too.
     SgplvmMethod(aam::AamModel aam, Options options);
