@@ -94,24 +94,30 @@ Eigen::VectorXd predictedOpening(const aam::AamModel& aam, const Eigen::MatrixXd
     return mouthOpening(lm);
 }
 
+// An SVG path through the finite values, broken where they are not.
 std::string polyline(const Eigen::VectorXd& v, double x0, double dx, const std::function<double(double)>& y,
-                     const std::string& colour, double width) {
+                     const std::string& colour, double width, bool dashed = false) {
     std::string s, d;
+    auto flush = [&] {
+        if (!d.empty())
+            s += "<path d='" + d + "' fill='none' stroke='" + colour + "' stroke-width='" + fmt(width, 1) + "'" +
+                 (dashed ? " stroke-dasharray='4 3'" : "") + "/>";
+        d.clear();
+    };
     for (Eigen::Index t = 0; t < v.size(); ++t) {
         if (!std::isfinite(v[t])) {
-            if (!d.empty()) s += "<path d='" + d + "' fill='none' stroke='" + colour + "' stroke-width='" + fmt(width, 1) + "'/>";
-            d.clear();
+            flush();
             continue;
         }
         d += (d.empty() ? "M" : "L") + fmt(x0 + dx * double(t), 1) + " " + fmt(y(v[t]), 1);
     }
-    if (!d.empty()) s += "<path d='" + d + "' fill='none' stroke='" + colour + "' stroke-width='" + fmt(width, 1) + "'/>";
+    flush();
     return s;
 }
 
 // Truth and one method's mouth opening over the example sentence (Figs. 5-7).
-std::string trajectoryChart(const Eigen::VectorXd& truth, const Eigen::VectorXd& pred, const std::string& title,
-                            const std::string& colour, double lo, double hi) {
+std::string trajectoryChart(const Eigen::VectorXd& truth, const Eigen::VectorXd& truthAam, const Eigen::VectorXd& pred,
+                            const std::string& title, const std::string& colour, double lo, double hi) {
     const int w = 620, h = 200, left = 50, right = 10, top = 24, bottom = 30;
     const double dx = double(w - left - right) / double(std::max<Eigen::Index>(1, truth.size() - 1));
     auto y = [&](double v) { return top + (h - top - bottom) * (1 - (v - lo) / (hi - lo)); };
@@ -127,9 +133,11 @@ std::string trajectoryChart(const Eigen::VectorXd& truth, const Eigen::VectorXd&
     for (int sec = 0; double(sec) * 25 < double(truth.size()); ++sec)
         s += "<text x='" + fmt(left + dx * sec * 25, 1) + "' y='" + std::to_string(h - 12) + "' text-anchor='middle'>" +
              std::to_string(sec) + " s</text>";
-    s += polyline(truth, left, dx, y, "black", 2) + polyline(pred, left, dx, y, colour, 2);
-    s += "<text x='" + std::to_string(w - right - 160) + "' y='14'><tspan fill='black'>&#9473; tracked</tspan> "
-         "<tspan fill='" + colour + "'>&#9473; predicted</tspan></text></svg>";
+    s += polyline(truthAam, left, dx, y, "#999", 1.5, true) + polyline(truth, left, dx, y, "black", 2) +
+         polyline(pred, left, dx, y, colour, 2);
+    s += "<text x='" + std::to_string(w - right - 330) + "' y='14'><tspan fill='black'>&#9473; tracked</tspan> "
+         "<tspan fill='#999'>- - AAM reconstruction of the tracked face</tspan> <tspan fill='" + colour +
+         "'>&#9473; predicted</tspan></text></svg>";
     return s;
 }
 
@@ -227,6 +235,7 @@ std::string exampleSection(const ReportInputs& in) {
         for (Eigen::Index t = 0; t < v.size(); ++t)
             if (std::isfinite(v[t])) lo = std::min(lo, v[t]), hi = std::max(hi, v[t]);
     };
+    const Eigen::VectorXd truthAam = predictedOpening(in.aam, clip->aam.cast<double>());
     range(truth);
     for (const auto& [m, p] : r.examplePredictions) range(openings[m] = predictedOpening(in.aam, p));
     const double pad = 0.05 * (hi - lo + 1e-9);
@@ -236,10 +245,11 @@ std::string exampleSection(const ReportInputs& in) {
                     ")</h2><h3>Mouth trajectories (the paper's Figs. 5&ndash;7)</h3><p>Mouth opening (inner-lip gap "
                     "over the inter-ocular distance) of the landmarks reconstructed from each method's predicted AAM "
                     "parameters, against the opening of the tracked landmarks (black; gaps are frames without a "
-                    "usable face).</p>";
+                    "usable face). Dashed: the same from the AAM parameters of the tracked face, the best any method "
+                    "predicting AAM parameters can do.</p>";
     for (const char* m : {"voice-puppetry", "sgplvm-a", "sgplvm-b", "ridge"})
         if (openings.count(m))
-            s += "<div>" + trajectoryChart(truth, openings[m], m, colourOf(in.config, m), lo, hi) + "</div>";
+            s += "<div>" + trajectoryChart(truth, truthAam, openings[m], m, colourOf(in.config, m), lo, hi) + "</div>";
 
     std::vector<Eigen::Index> usable;
     for (Eigen::Index t = 0; t < clip->frames(); ++t)
@@ -299,8 +309,8 @@ std::string reportHtml(const ReportInputs& in) {
          std::to_string(int(sg.at("refine_iterations").number())) +
          " refinement iterations at synthesis; A and B share one trained model per run.</p>";
     s += "<p>Scores: <b>rms_aam</b> RMS error of the AAM parameters over usable test frames; <b>lmd_px</b> mean "
-         "distance of the 20 mouth landmarks (pixels of the 360&times;288 video) reconstructed from the parameters, "
-         "against the tracked ones; <b>mouth_corr</b> correlation of predicted and tracked mouth opening per "
+         "distance (pixels) of the 20 mouth landmarks reconstructed from the parameters, against the tracked ones "
+         "brought to the AAM's reference pose by a similarity alignment per frame (head motion removed); <b>mouth_corr</b> correlation of predicted and tracked mouth opening per "
          "sentence; <b>rms_delta</b> RMS error of frame-to-frame changes (motion). Lower is better except "
          "mouth_corr.</p>";
     s += "<h2>Scores (mean &#177; standard deviation over runs)</h2>" + summaryTable(in);
