@@ -1,4 +1,4 @@
-#include "face/subprocess.hpp"
+#include "common/subprocess.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,7 +13,7 @@
 
 extern char** environ;
 
-namespace mp::face {
+namespace mp {
 
 namespace {
 
@@ -157,4 +157,4 @@ std::string runCapture(const std::vector<std::string>& argv, const std::string& 
     return out;
 }
 
-}  // namespace mp::face
+}  // namespace mp

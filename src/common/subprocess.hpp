@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace mp::face {
+namespace mp {
 
 class Subprocess {
 public:
@@ -40,4 +40,4 @@ private:
 // with `what` and the child's stderr if it exits non-zero.
 std::string runCapture(const std::vector<std::string>& argv, const std::string& what);
 
-}  // namespace mp::face
+}  // namespace mp

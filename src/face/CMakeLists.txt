@@ -1,7 +1,6 @@
 # Video decoding, face landmarks and corpus building: native only (ffmpeg, dlib, threads).
 if(TARGET mp_native)
   target_sources(mp_native PRIVATE
-    subprocess.cpp
     video.cpp
     landmarks.cpp
     corpus_builder.cpp

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "face/subprocess.hpp"
+#include "common/subprocess.hpp"
 
 namespace mp::face {
 

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace mp {
+class Subprocess;
+}
+
 namespace mp::face {
 
 struct VideoInfo {
@@ -26,8 +30,6 @@ struct RgbFrame {
 // Probes with ffprobe. Throws std::runtime_error naming the path for a
 // missing or unreadable file, a file ffmpeg cannot parse, or no video stream.
 VideoInfo probeVideo(const std::string& path);
-
-class Subprocess;
 
 // Decodes frames in order without holding more than one.
 class VideoReader {

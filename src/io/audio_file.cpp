@@ -2,7 +2,6 @@
 
 #include <sndfile.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,12 +10,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "audio/pcm.hpp"
+#include "common/subprocess.hpp"
 
 namespace mp::io {
 namespace {
@@ -67,32 +66,6 @@ AudioData readWithSndfile(const std::string& path) {
     return finish(path, interleaved, info.samplerate, info.channels);
 }
 
-// '...' quoting for /bin/sh: every ' becomes '\''.
-std::string shellQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-struct TempFile {
-    std::string path;
-    TempFile() {
-        const char* dir = std::getenv("TMPDIR");
-        std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/mp-ffmpeg-XXXXXX";
-        const int fd = mkstemp(tmpl.data());
-        if (fd < 0) throw std::runtime_error(std::string("cannot create a temporary file: ") + std::strerror(errno));
-        close(fd);
-        path = tmpl;
-    }
-    ~TempFile() { std::remove(path.c_str()); }
-    std::string text() const {
-        std::ifstream in(path);
-        std::stringstream ss;
-        ss << in.rdbuf();
-        return ss.str();
-    }
-};
-
 // The last few non-empty lines of a tool's error output, on one line.
 std::string summarize(const std::string& log) {
     std::vector<std::string> lines;
@@ -104,31 +77,34 @@ std::string summarize(const std::string& log) {
     return s.empty() ? "no error output" : s;
 }
 
-// Runs a shell command; returns its stdout bytes, stderr goes to `errors`.
-std::string run(const std::string& command, const TempFile& errors, int& status) {
-    FILE* p = popen((command + " 2>" + shellQuote(errors.path)).c_str(), "r");
-    if (!p) throw std::runtime_error(std::string("cannot start ffmpeg: ") + std::strerror(errno));
-    std::string out;
-    char buf[1 << 16];
-    for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-    status = pclose(p);
-    return out;
+// Runs a tool to completion; its stdout, exit status and error text.
+struct ToolRun {
+    std::string out, errors;
+    int status = 0;
+};
+ToolRun run(const std::vector<std::string>& argv) {
+    Subprocess p(argv);
+    ToolRun r;
+    r.out = p.readAll();
+    r.status = p.wait();
+    r.errors = p.errorText();
+    return r;
 }
 
-bool exitedWith(int status, int code) { return WIFEXITED(status) && WEXITSTATUS(status) == code; }
-
 AudioData readWithFfmpeg(const std::string& path) {
-    const std::string quoted = shellQuote(path);
-    TempFile errors;
-    int status = 0;
-    const std::string probe = run("ffprobe -v error -select_streams a:0 -show_entries stream=sample_rate,channels "
-                                  "-of default=noprint_wrappers=1 " + quoted,
-                                  errors, status);
-    if (exitedWith(status, 127)) throw fail(path, "ffprobe/ffmpeg is not installed (needed for this format)");
-    if (!exitedWith(status, 0)) throw fail(path, "ffprobe cannot open it: " + summarize(errors.text()));
+    // "file:" keeps ffmpeg from reading a path like "a:b.mp4" as a protocol.
+    const std::string input = "file:" + path;
+    ToolRun probe;
+    try {
+        probe = run({"ffprobe", "-v", "error", "-select_streams", "a:0", "-show_entries", "stream=sample_rate,channels",
+                     "-of", "default=noprint_wrappers=1", input});
+    } catch (const std::runtime_error&) {
+        throw fail(path, "ffprobe/ffmpeg is not installed (needed for this format)");
+    }
+    if (probe.status != 0) throw fail(path, "ffprobe cannot open it: " + summarize(probe.errors));
     double rate = 0.0;
     int channels = 0;
-    std::istringstream lines(probe);
+    std::istringstream lines(probe.out);
     for (std::string line; std::getline(lines, line);) {
         if (line.rfind("sample_rate=", 0) == 0) rate = std::atof(line.c_str() + 12);
         if (line.rfind("channels=", 0) == 0) channels = std::atoi(line.c_str() + 9);
@@ -139,12 +115,14 @@ AudioData readWithFfmpeg(const std::string& path) {
     } catch (const std::invalid_argument& e) {
         throw fail(path, e.what());
     }
-    const std::string pcm = run("ffmpeg -nostdin -v error -i " + quoted + " -map 0:a:0 -vn -f f32le -acodec pcm_f32le -", errors, status);
-    if (!exitedWith(status, 0)) throw fail(path, "ffmpeg failed to decode the audio: " + summarize(errors.text()));
+    const ToolRun pcm =
+        run({"ffmpeg", "-nostdin", "-v", "error", "-i", input, "-map", "0:a:0", "-vn", "-f", "f32le", "-acodec",
+             "pcm_f32le", "-"});
+    if (pcm.status != 0) throw fail(path, "ffmpeg failed to decode the audio: " + summarize(pcm.errors));
     const size_t frameBytes = sizeof(float) * static_cast<size_t>(channels);
-    if (pcm.size() < frameBytes) throw fail(path, "its audio track is empty");
-    std::vector<float> interleaved(pcm.size() / frameBytes * channels);
-    std::memcpy(interleaved.data(), pcm.data(), interleaved.size() * sizeof(float));
+    if (pcm.out.size() < frameBytes) throw fail(path, "its audio track is empty");
+    std::vector<float> interleaved(pcm.out.size() / frameBytes * channels);
+    std::memcpy(interleaved.data(), pcm.out.data(), interleaved.size() * sizeof(float));
     return finish(path, interleaved, rate, channels);
 }
 

@@ -13,7 +13,7 @@
 
 #include "face/corpus_builder.hpp"
 #include "face/landmarks.hpp"
-#include "face/subprocess.hpp"
+#include "common/subprocess.hpp"
 #include "face/video.hpp"
 #include "io/atomic_file.hpp"
 #include "io/landmarks_csv.hpp"
@@ -32,7 +32,7 @@ std::string makeVideo(const std::string& name, const std::vector<std::string>& f
     std::vector<std::string> argv = {"ffmpeg", "-v", "error", "-y", "-nostdin"};
     argv.insert(argv.end(), ffmpegArgs.begin(), ffmpegArgs.end());
     argv.push_back(path);
-    mp::face::runCapture(argv, "making test video " + name);
+    mp::runCapture(argv, "making test video " + name);
     return path;
 }
 
