@@ -141,13 +141,7 @@ void StreamingSynthesizer::encodeReady() {
 
 void StreamingSynthesizer::emitReady(const FrameCallback& onFrame) {
     // Frame t goes out once the latent points of t .. t + lookahead exist.
-    while (emitted_ + lookahead_ < encoded_) {
-        if (lookahead_ == 0 || iterations_ == 0) {
-            emitWindow(1, 1, onFrame);
-        } else {
-            emitWindow(1, lookahead_ + 1, onFrame);
-        }
-    }
+    while (emitted_ + lookahead_ < encoded_) emitWindow(1, lookahead_ + 1, onFrame);
 }
 
 // Refines frames [emitted_, emitted_ + windowFrames) (anchored on the last
@@ -155,7 +149,7 @@ void StreamingSynthesizer::emitReady(const FrameCallback& onFrame) {
 // starting point of the next window.
 void StreamingSynthesizer::emitWindow(int count, int windowFrames, const FrameCallback& onFrame) {
     const int t0 = emitted_;
-    if (iterations_ > 0 && (lookahead_ > 0 || ended_)) {
+    if (iterations_ > 0 && lookahead_ > 0) {
         gp::LatentRefiner* refiner = nullptr;
         std::unique_ptr<gp::LatentRefiner> tail;
         if (windowFrames == lookahead_ + 1) {

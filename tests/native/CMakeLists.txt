@@ -4,7 +4,6 @@ include(GoogleTest)
 # One test binary; each module adds its test file here.
 add_executable(mp_tests
   test_container.cpp
-  test_gp_alloc.cpp
   test_aam.cpp
   test_corpus.cpp
   test_face.cpp
@@ -15,16 +14,18 @@ add_executable(mp_tests
   test_eval_trajectory.cpp
   test_eval_voice_puppetry.cpp
   test_eval_protocol.cpp
-  test_gp_sgplvm.cpp
-  test_gp_predict.cpp
-  test_gp_optimize.cpp
-  test_gp_kernel.cpp
   test_audio_kaldi.cpp
   test_audio_mfcc.cpp
   test_audio_resampler.cpp
   test_audio_normalize.cpp
   test_audio_file.cpp
   test_audio_alloc.cpp
+  test_gp_kernel.cpp
+  test_gp_optimize.cpp
+  test_gp_predict.cpp
+  test_gp_sgplvm.cpp
+  test_gp_alloc.cpp
+  test_synth.cpp
 )
 target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)

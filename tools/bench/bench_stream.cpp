@@ -1,0 +1,162 @@
+// Streaming synthesis on held-out clips: per-frame cost and accuracy as a
+// function of the look-ahead, against offline synthesis A and B and the
+// mean-face predictor. Truth: the corpus's AAM parameters and dlib landmarks.
+//
+// usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]
+//   CLIP_LIST defaults to models/splits/test.txt, ITERATIONS to 20.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eval/metrics.hpp"
+#include "io/audio_file.hpp"
+#include "io/corpus.hpp"
+#include "synth/synthesizer.hpp"
+
+using namespace mp;
+
+namespace {
+
+struct Clip {
+    const io::CorpusClip* truth;
+    io::AudioData audio;
+};
+
+struct Score {
+    std::vector<Eigen::MatrixXd> params, truthParams, landmarks, truthLandmarks;
+    double seconds = 0;
+    long frames = 0;
+
+    // Frames with a usable face, up to the shorter of the two tracks.
+    void add(const io::CorpusClip& c, const Eigen::MatrixXf& p, const Eigen::MatrixXf& lm) {
+        std::vector<int> rows;
+        for (Eigen::Index t = 0; t < std::min<Eigen::Index>(p.rows(), c.frames()); ++t)
+            if (c.usable[t]) rows.push_back(int(t));
+        auto take = [&](const Eigen::MatrixXf& m) {
+            Eigen::MatrixXd out(rows.size(), m.cols());
+            for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]).cast<double>();
+            return out;
+        };
+        params.push_back(take(p));
+        truthParams.push_back(take(c.aam));
+        landmarks.push_back(take(lm));
+        truthLandmarks.push_back(take(c.landmarks));
+    }
+    double mouthCorr() const {
+        double sum = 0;
+        for (size_t i = 0; i < landmarks.size(); ++i)
+            sum += eval::pearson(eval::mouthOpening(landmarks[i]), eval::mouthOpening(truthLandmarks[i]));
+        return sum / landmarks.size();
+    }
+    double lmd() const {
+        double sum = 0;
+        for (size_t i = 0; i < landmarks.size(); ++i) sum += eval::mouthLandmarkDistance(landmarks[i], truthLandmarks[i]);
+        return sum / landmarks.size();
+    }
+};
+
+std::vector<std::string> readIds(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    std::vector<std::string> ids;
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty() && line[0] != '#') ids.push_back(line);
+    return ids;
+}
+
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 3) {
+        std::fprintf(stderr, "usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]\n");
+        return 2;
+    }
+    try {
+        const synth::Model model = synth::Model::load(argv[1]);
+        const io::Corpus corpus = io::loadCorpus(argv[2]);
+        const auto ids = readIds(argc > 3 ? argv[3] : "models/splits/test.txt");
+        const int iterations = argc > 4 ? std::atoi(argv[4]) : 20;
+        std::vector<Clip> clips;
+        for (const auto& id : ids) {
+            const io::CorpusClip* c = corpus.find(id);
+            if (!c || c->aam.rows() != c->frames()) continue;
+            clips.push_back({c, io::readAudio(c->source)});
+        }
+        if (clips.empty()) throw std::runtime_error("none of the listed clips has AAM parameters in the corpus");
+
+        // Mean face: the training mean of the parameters (the visual GP's offset).
+        Score mean;
+        const Eigen::RowVectorXf meanParams = model.sgplvm.visualGp().offset.cast<float>();
+        for (const auto& c : clips) {
+            Eigen::MatrixXf p = meanParams.replicate(c.truth->frames(), 1);
+            Eigen::MatrixXf lm(p.rows(), 2 * model.landmarkCount());
+            for (Eigen::Index t = 0; t < p.rows(); ++t) lm.row(t) = model.aam.shapeFromParams(p.row(t).transpose()).transpose();
+            mean.add(*c.truth, p, lm);
+        }
+        const double meanRms = eval::rmsError(mean.params, mean.truthParams);
+
+        std::printf("%zu held-out clips, %d refinement iterations; RMS relative to the mean face (%.4g)\n",
+                    clips.size(), iterations, meanRms);
+        std::printf("%-16s %10s %10s %10s %12s %14s\n", "method", "rms_aam", "rel_rms", "lmd_px", "mouth_corr",
+                    "us_per_frame");
+        auto print = [&](const char* name, const Score& s) {
+            const double rms = eval::rmsError(s.params, s.truthParams);
+            std::printf("%-16s %10.4g %10.3f %10.3f %12.3f %14.1f\n", name, rms, rms / meanRms, s.lmd(), s.mouthCorr(),
+                        s.frames ? 1e6 * s.seconds / s.frames : 0.0);
+        };
+        print("mean-face", mean);
+
+        for (auto init : {synth::LatentInit::BackConstraint, synth::LatentInit::Hmm}) {
+            Score s;
+            synth::SynthOptions opt;
+            opt.init = init;
+            opt.refineIterations = iterations;
+            for (const auto& c : clips) {
+                const double t0 = now();
+                const auto r = synth::synthesize(model, c.audio.samples.data(), c.audio.samples.size(),
+                                                 c.audio.sampleRate, opt);
+                s.seconds += now() - t0;
+                s.frames += r.frames();
+                s.add(*c.truth, r.params, r.landmarks);
+            }
+            print(init == synth::LatentInit::BackConstraint ? "offline-A" : "offline-B", s);
+        }
+
+        for (int k : {0, 1, 2, 4, 8}) {
+            Score s;
+            for (const auto& c : clips) {
+                synth::StreamingSynthesizer stream(model, c.audio.sampleRate, k, iterations);
+                std::vector<float> p, lm;
+                auto collect = [&](const synth::StreamFrame& f) {
+                    p.insert(p.end(), f.params, f.params + model.paramCount());
+                    lm.insert(lm.end(), f.landmarks, f.landmarks + 2 * model.landmarkCount());
+                };
+                // 10 ms chunks, as an AudioWorklet delivers them (128 samples at 12.8 kHz ~ 10 ms).
+                const size_t chunk = size_t(c.audio.sampleRate / 100);
+                const double t0 = now();
+                for (size_t i = 0; i < c.audio.samples.size(); i += chunk)
+                    stream.push(c.audio.samples.data() + i, std::min(chunk, c.audio.samples.size() - i), collect);
+                stream.finish(collect);
+                s.seconds += now() - t0;
+                const Eigen::Index T = Eigen::Index(p.size() / model.paramCount());
+                s.frames += T;
+                using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+                s.add(*c.truth, Eigen::Map<RowMat>(p.data(), T, model.paramCount()),
+                      Eigen::Map<RowMat>(lm.data(), T, 2 * model.landmarkCount()));
+            }
+            const std::string name = "stream-K" + std::to_string(k);
+            print(name.c_str(), s);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_stream: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
