@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: installs what is missing, builds native + WASM, then the
-# native suite (ctest) and the JavaScript/WASM suite (node --test).
+# native suite (ctest), the JavaScript/WASM suite and the end-to-end browser
+# tests (node --test, headless Chromium).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
@@ -12,3 +13,6 @@ ctest --test-dir build/native --output-on-failure -j"$(nproc)"
 
 echo "== JavaScript / WASM tests (node --test)"
 node --test tests/js/*.test.mjs
+
+echo "== browser end-to-end tests (node --test, headless Chromium)"
+node --test tests/e2e/renderer.test.mjs tests/e2e/demo.test.mjs
