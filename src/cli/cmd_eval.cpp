@@ -36,16 +36,14 @@ int cmdEval(int argc, char** argv) {
               "summary: mean and std, paired t and Wilcoxon tests of SGPLVM A and B against every other method) and "
               "OUT/report.html (self-contained). Finished runs are kept in OUT/runs/; rerunning the same command "
               "resumes. Runs go in parallel on $MOUTHPIECE_THREADS (default: all) cores.");
-    args.option("corpus", "FILE", "corpus with MFCC and AAM parameters (mouthpiece aam project)", "");
+    args.option("corpus", "FILE", "corpus with MFCC and AAM parameters (mouthpiece aam project)");
     args.option("corpus-dir", "DIR",
                 "instead of --corpus/--aam/--strangers: the directory the pipeline writes its outputs to (e.g. "
-                "out/), holding NAME-aam.corpus, aam/NAME.aam and optionally grid-multi-aam.corpus (strangers)",
-                "");
+                "out/), holding NAME-aam.corpus, aam/NAME.aam and optionally grid-multi-aam.corpus (strangers)");
     args.option("name", "NAME", "corpus name inside --corpus-dir", "grid-s1");
-    args.option("aam", "AAM", "the AAM the corpus parameters come from (an AAM or model file)", "");
+    args.option("aam", "AAM", "the AAM the corpus parameters come from (an AAM or model file)");
     args.option("strangers", "CORPUS",
-                "clips of other speakers (with parameters projected onto the same AAM), scored with run 0's models",
-                "");
+                "clips of other speakers (with parameters projected onto the same AAM), scored with run 0's models");
     args.option("out", "OUT", "output directory", std::nullopt, 'o');
     args.option("runs", "R", "random train/test splits", "10");
     args.option("train", "T", "training clips per run", "50");
@@ -63,8 +61,9 @@ int cmdEval(int argc, char** argv) {
     if (!args.parse(argc, argv)) return 0;
     if (!args.has("out")) throw UsageError("missing --out OUT");
 
-    std::string corpusPath = args.get("corpus"), aamPath = args.get("aam"), strangersPath = args.get("strangers");
-    if (!args.get("corpus-dir").empty()) {
+    auto optional = [&](const char* name) { return args.has(name) ? args.get(name) : std::string(); };
+    std::string corpusPath = optional("corpus"), aamPath = optional("aam"), strangersPath = optional("strangers");
+    if (args.has("corpus-dir")) {
         if (!corpusPath.empty() || !aamPath.empty())
             throw UsageError("give either --corpus-dir or --corpus and --aam");
         const std::string dir = args.get("corpus-dir"), name = args.get("name");

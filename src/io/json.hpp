@@ -3,8 +3,6 @@
 // (evaluation results, resumable run records). Objects keep their keys in
 // insertion order so files read like they were written. Non-finite numbers
 // are printed as null (JSON has no NaN).
-#include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
