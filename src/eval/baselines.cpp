@@ -13,7 +13,7 @@ namespace {
 
 std::vector<Eigen::MatrixXd> windows(const std::vector<Eigen::MatrixXd>& audio, int before, int after) {
     std::vector<Eigen::MatrixXd> out;
-    for (const auto& a : audio) out.push_back(contextWindow(a, before, after));
+    for (const auto& a : audio) out.push_back(contextWindows(a, before, after));
     return out;
 }
 
@@ -73,7 +73,7 @@ Eigen::MatrixXd EnergyRegression::energyFeatures(const Eigen::MatrixXd& audio) c
     const Eigen::VectorXd e = audio.col(options_.energyColumn);
     if (options_.smoothingFrames == 0) return e;
     const int s = options_.smoothingFrames;
-    const Eigen::MatrixXd window = contextWindow(e, s, s);
+    const Eigen::MatrixXd window = contextWindows(e, s, s);
     Eigen::MatrixXd f(e.size(), 2);
     f.col(0) = e;
     f.col(1) = window.rowwise().mean();
@@ -109,7 +109,7 @@ void RidgeRegression::train(const std::vector<Eigen::MatrixXd>& audio, const std
 
 Eigen::MatrixXd RidgeRegression::predict(const Eigen::MatrixXd& audio) const {
     requirePredictInput(name(), trained_, standardiser_.mean().size(), audio);
-    return map_.apply(contextWindow(standardiser_.apply(audio), options_.before, options_.after));
+    return map_.apply(contextWindows(standardiser_.apply(audio), options_.before, options_.after));
 }
 
 NearestNeighbour::NearestNeighbour(Options options) : options_(options) {
@@ -132,7 +132,7 @@ void NearestNeighbour::train(const std::vector<Eigen::MatrixXd>& audio, const st
 
 Eigen::MatrixXd NearestNeighbour::predict(const Eigen::MatrixXd& audio) const {
     requirePredictInput(name(), trained_, standardiser_.mean().size(), audio);
-    const Eigen::MatrixXd query = contextWindow(standardiser_.apply(audio), options_.before, options_.after);
+    const Eigen::MatrixXd query = contextWindows(standardiser_.apply(audio), options_.before, options_.after);
     // Squared distances up to the query's own norm, which does not change the ranking.
     const Eigen::MatrixXd score = (-2 * query * keys_.transpose()).rowwise() + keyNorms_.transpose();
     Eigen::MatrixXd out(query.rows(), values_.cols());

@@ -7,19 +7,6 @@
 
 namespace mp::eval {
 
-Eigen::MatrixXd contextWindow(const Eigen::MatrixXd& frames, int before, int after) {
-    if (before < 0 || after < 0) throw std::invalid_argument("contextWindow: negative context");
-    const Eigen::Index n = frames.rows(), d = frames.cols();
-    const int width = before + 1 + after;
-    Eigen::MatrixXd out(n, d * width);
-    for (Eigen::Index t = 0; t < n; ++t)
-        for (int k = 0; k < width; ++k) {
-            const Eigen::Index src = std::clamp<Eigen::Index>(t - before + k, 0, n - 1);
-            out.block(t, k * d, 1, d) = frames.row(src);
-        }
-    return out;
-}
-
 Standardiser::Standardiser(const std::vector<Eigen::MatrixXd>& training) {
     const Eigen::MatrixXd all = stackRows(training);
     if (all.rows() == 0) throw std::invalid_argument("Standardiser: no training frames");

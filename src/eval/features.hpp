@@ -1,14 +1,15 @@
 #pragma once
-// Feature helpers shared by the methods: context windows of audio frames,
+// Feature helpers shared by the methods: context windows of audio frames
+// (the same as the SGPLVM back-constraint's, gp::contextWindows),
 // per-dimension standardisation, and position + velocity stacking.
 #include <Eigen/Core>
 #include <vector>
 
+#include "gp/mlp.hpp"
+
 namespace mp::eval {
 
-// Row t of the result is [x_{t-before}, ..., x_t, ..., x_{t+after}]; frames
-// beyond either end repeat the first / last frame. [T, D * (before+1+after)].
-Eigen::MatrixXd contextWindow(const Eigen::MatrixXd& frames, int before, int after);
+using gp::contextWindows;
 
 // Per-dimension z-scoring with statistics of the training data. Constant
 // dimensions keep scale 1 (they map to 0).

@@ -20,7 +20,7 @@ const GaussianHmm& VoicePuppetry::facialHmm() const {
 }
 
 Eigen::MatrixXd VoicePuppetry::audioObservations(const Eigen::MatrixXd& audio) const {
-    return contextWindow(audio, options_.audioContext, options_.audioContext);
+    return contextWindows(audio, options_.audioContext, options_.audioContext);
 }
 
 void VoicePuppetry::train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) {

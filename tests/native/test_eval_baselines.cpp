@@ -114,8 +114,8 @@ TEST(EvalBaselines, MeanFaceAndNearestNeighbour) {
     NearestNeighbour nn3(o);
     nn3.train({audio}, {visual});
     const Standardiser st({audio});
-    const Eigen::MatrixXd keys = contextWindow(st.apply(audio), 3, 3);
-    const Eigen::MatrixXd query = contextWindow(st.apply(audio.topRows(10)), 3, 3);
+    const Eigen::MatrixXd keys = contextWindows(st.apply(audio), 3, 3);
+    const Eigen::MatrixXd query = contextWindows(st.apply(audio.topRows(10)), 3, 3);
     const Eigen::MatrixXd out = nn3.predict(audio.topRows(10));
     for (int t = 0; t < 10; ++t) {
         std::vector<std::pair<double, int>> dist;

@@ -9,6 +9,7 @@ corpus=${1:?usage: bench_train.sh CORPUS AAM [train options]}
 aam=${2:?usage: bench_train.sh CORPUS AAM [train options]}
 shift 2
 bin=${MOUTHPIECE_BIN:-build/native/src/cli/mouthpiece}
+[ -x "$bin" ] || { echo "bench_train: $bin not found (bash tools/build.sh native, or set MOUTHPIECE_BIN)" >&2; exit 1; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 printf '%-10s %-8s %-10s %-14s %s\n' sequences frames wall_s final_objective options
