@@ -7,7 +7,7 @@ import { createServer } from 'node:http';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { chromium } from 'playwright-core';
+import { launch } from '../e2e/helpers.mjs';
 
 import { core, extractWav, gridS1, readWav, repoRoot, tempDir } from './helpers.mjs';
 
@@ -55,7 +55,7 @@ before(async () => {
   pcm = readWav(extractWav(gridS1('bbaf2n'), 16000, path.join(tmp.dir, 'clip.wav'))).samples;
   server = await serveWeb();
   origin = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-quic'] });
+  browser = await launch();
 });
 after(async () => {
   await browser?.close();

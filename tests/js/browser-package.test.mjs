@@ -8,7 +8,7 @@ import { createServer } from 'node:http';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { chromium } from 'playwright-core';
+import { launch } from '../e2e/helpers.mjs';
 
 import { createSynthesizer } from '../../web/index.mjs';
 import { extractWav, gridS1, modelPath, readWav, repoRoot, tempDir } from './helpers.mjs';
@@ -86,7 +86,7 @@ before(async () => {
   synth.dispose();
   server = await serve();
   origin = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-quic'] });
+  browser = await launch();
 });
 after(async () => {
   await browser?.close();

@@ -1,17 +1,12 @@
 # Benchmarks: tools that print speed figures (never timed asserts in tests).
-add_executable(bench_mfcc bench_mfcc.cpp)
-target_link_libraries(bench_mfcc PRIVATE mp_native)
-target_compile_options(bench_mfcc PRIVATE -Wall -Wextra)
+function(mp_bench name library)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${library})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
 
-add_executable(bench_gp_eval bench_gp_eval.cpp)
-target_link_libraries(bench_gp_eval PRIVATE mp_core)
-target_compile_options(bench_gp_eval PRIVATE -Wall -Wextra)
-
-add_executable(bench_stream bench_stream.cpp)
-target_link_libraries(bench_stream PRIVATE mp_native)
-target_compile_options(bench_stream PRIVATE -Wall -Wextra)
-
+mp_bench(bench_mfcc mp_native)
+mp_bench(bench_gp_eval mp_core)
+mp_bench(bench_stream mp_native)
 # Portable (mp_core only): tools/bench/wasm builds the same source as WebAssembly.
-add_executable(bench_synth_stages bench_synth_stages.cpp)
-target_link_libraries(bench_synth_stages PRIVATE mp_core)
-target_compile_options(bench_synth_stages PRIVATE -Wall -Wextra)
+mp_bench(bench_synth_stages mp_core)
