@@ -131,6 +131,20 @@ Eigen::MatrixXf clipParams(const AamModel& model, const io::CorpusClip& clip, co
     return out;
 }
 
+int flagImplausibleFrames(const AamModel& model, io::CorpusClip& clip, float maxSd) {
+    const Eigen::ArrayXf limit = maxSd * model.paramVariance().array().sqrt();
+    int flagged = 0;
+    for (Eigen::Index t = 0; t < clip.aam.rows(); ++t) {
+        if (!clip.usable[size_t(t)] || (clip.aam.row(t).transpose().array().abs() <= limit).all()) continue;
+        clip.usable[size_t(t)] = 0;
+        clip.detected[size_t(t)] = 0;
+        clip.landmarks.row(t).setConstant(std::numeric_limits<float>::quiet_NaN());
+        clip.aam.row(t).setConstant(std::numeric_limits<float>::quiet_NaN());
+        ++flagged;
+    }
+    return flagged;
+}
+
 namespace {
 
 // Sums from which one method's TrackingFigures are made.

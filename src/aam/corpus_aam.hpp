@@ -35,6 +35,12 @@ ParamSource parseParamSource(const std::string& name);  // "project" or "fit"
 Eigen::MatrixXf clipParams(const AamModel& model, const io::CorpusClip& clip, const std::vector<Image>& frames,
                            ParamSource source, const AamFitter* fitter);
 
+// Frames whose parameters lie beyond maxSd standard deviations of the AAM's
+// training parameters in any mode did not show a face the model can explain
+// (e.g. half-decoded MPEG frames with landmarks borrowed from a neighbour):
+// they are marked unusable (landmarks and parameters NaN). Returns how many.
+int flagImplausibleFrames(const AamModel& model, io::CorpusClip& clip, float maxSd);
+
 // One way of getting parameters, judged on held-out frames against dlib and the video.
 struct TrackingFigures {
     long frames = 0;

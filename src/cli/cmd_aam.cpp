@@ -149,19 +149,30 @@ int project(int argc, char** argv) {
     args.option("output", "CORPUS2", "where to write the corpus with parameters", std::nullopt, 'o');
     args.option("method", "M", "project (landmarks + sampled texture) or fit (AAM search from the landmarks)",
                 "project");
+    args.option("max-sd", "K",
+                "mark frames unusable whose parameters lie beyond K standard deviations of the AAM's training "
+                "parameters (faces the model cannot explain; 0 keeps all)",
+                "8");
     if (!args.parse(argc, argv)) return 0;
     if (!args.has("output")) throw UsageError("missing -o CORPUS2");
+    const double maxSd = args.getDouble("max-sd");
     const aam::AamModel model = aam::AamModel::load(args.get("MODEL"));
     const aam::ParamSource source = aam::parseParamSource(args.get("method"));
     io::Corpus corpus = io::loadCorpus(args.get("CORPUS"));
     const aam::AamFitter fitter(model);
     Progress progress("aam project", corpus.clips.size());
+    std::vector<int> flagged(corpus.clips.size(), 0);
     parallelFor(corpus.clips.size(), [&](size_t c) {
         auto& clip = corpus.clips[c];
         clip.aam = aam::clipParams(model, clip, aam::readVideoFrames(clip.source), source, &fitter);
+        if (maxSd > 0) flagged[c] = aam::flagImplausibleFrames(model, clip, float(maxSd));
         progress.advance();
     });
     progress.finish();
+    for (size_t c = 0; c < corpus.clips.size(); ++c)
+        if (flagged[c])
+            std::fprintf(stderr, "%s: %d frames beyond %g sd of the AAM's parameters marked unusable\n",
+                         corpus.clips[c].id.c_str(), flagged[c], maxSd);
     io::saveCorpus(corpus, args.get("output"));
     std::fprintf(stderr, "%zu clips, %d parameters per frame -> %s\n", corpus.clips.size(), model.paramCount(),
                  args.get("output").c_str());

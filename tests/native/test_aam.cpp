@@ -295,3 +295,23 @@ TEST(AamBackground, MedianKeepsWholeColoursOfRealFrames) {
     }
     EXPECT_THROW(medianImage({c.frames[0], Image(10, 10)}), std::invalid_argument);
 }
+
+TEST(AamCorpus, FramesBeyondTheModelsRangeAreMarkedUnusable) {
+    const AamModel& m = clipModel();
+    mp::io::CorpusClip c;
+    c.id = "synthetic";
+    const int T = 5;
+    c.aam = Eigen::MatrixXf::Zero(T, m.paramCount());  // the mean face: plausible
+    c.aam(3, 0) = 7.5f * std::sqrt(m.paramVariance()[0]);
+    c.aam(4, m.paramCount() - 1) = -20.f * std::sqrt(m.paramVariance()[m.paramCount() - 1]);
+    c.landmarks = Eigen::MatrixXf::Ones(T, 136);
+    c.usable.assign(T, 1);
+    c.detected.assign(T, 1);
+    EXPECT_EQ(mp::aam::flagImplausibleFrames(m, c, 8.f), 1);
+    EXPECT_EQ(c.usable, (std::vector<uint8_t>{1, 1, 1, 1, 0}));
+    EXPECT_EQ(c.detected[4], 0);
+    EXPECT_FALSE(c.landmarks.row(4).allFinite());
+    EXPECT_FALSE(c.aam.row(4).allFinite());
+    EXPECT_TRUE(c.landmarks.topRows(4).allFinite());
+    EXPECT_FLOAT_EQ(c.aam(3, 0), 7.5f * std::sqrt(m.paramVariance()[0]));
+}
