@@ -4,8 +4,18 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 
 namespace mp::test {
+
+// An r x c matrix of N(0, scale^2) entries from a seeded generator.
+inline Eigen::MatrixXd randomMatrix(int r, int c, unsigned seed, double scale = 1.0) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, scale);
+    Eigen::MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+}
 
 // Largest |analytic - numeric| / max(1, |numeric|) over all coordinates of x.
 inline double fdMaxError(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,

@@ -14,18 +14,12 @@
 
 using namespace mp::gp;
 using mp::test::fdMaxError;
+using mp::test::randomMatrix;
 using mp::test::flat;
 using mp::test::unflat;
 
 namespace {
 
-Mat randomMat(int r, int c, unsigned seed, double scale = 1.0) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> n(0.0, scale);
-    Mat m(r, c);
-    for (int i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-    return m;
-}
 
 Kernel fullKernel(int q) {
     Kernel k;
@@ -43,9 +37,9 @@ constexpr double kTol = 1e-6;
 
 TEST(GpKernel, EveryTermGradientMatchesFiniteDifferences) {
     const int q = 3;
-    const Mat A = randomMat(6, q, 1), B = randomMat(4, q, 2);
-    const Mat R = randomMat(6, 4, 3), Rs = randomMat(6, 6, 4);
-    const Vec rd = randomMat(6, 1, 5);
+    const Mat A = randomMatrix(6, q, 1), B = randomMatrix(4, q, 2);
+    const Mat R = randomMatrix(6, 4, 3), Rs = randomMatrix(6, 6, 4);
+    const Vec rd = randomMatrix(6, 1, 5);
     std::vector<Kernel> kernels;
     kernels.push_back(Kernel().addRbf(q, true, 1.5, 0.8));
     kernels.push_back(Kernel().addRbf(q, false, 0.9, 1.2));
@@ -116,7 +110,7 @@ TEST(GpKernel, SaveLoadRoundTrip) {
     k.save(c, "k/");
     const mp::io::Container back = mp::io::Container::parse(c.serialize().data(), c.serialize().size());
     const Kernel l = Kernel::load(back, "k/");
-    const Mat A = randomMat(5, 3, 9);
+    const Mat A = randomMatrix(5, 3, 9);
     EXPECT_LT((k.sym(A) - l.sym(A)).cwiseAbs().maxCoeff(), 1e-5);
 }
 
@@ -138,7 +132,7 @@ class GpLikelihood : public ::testing::TestWithParam<Approx> {};
 TEST_P(GpLikelihood, GradientsMatchFiniteDifferences) {
     const Approx a = GetParam();
     const int N = 12, q = 2, D = 3, M = 5;
-    const Mat X = randomMat(N, q, 11), Y = randomMat(N, D, 12), Xu = randomMat(M, q, 13);
+    const Mat X = randomMatrix(N, q, 11), Y = randomMatrix(N, D, 12), Xu = randomMatrix(M, q, 13);
     Kernel k = fullKernel(q);
     const double lb = std::log(20.0);
     GpGradient g;
@@ -168,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(AllApproximations, GpLikelihood,
 
 TEST(GpLikelihoodValue, ExactMatchesDenseGaussianDensity) {
     const int N = 7, D = 2;
-    const Mat X = randomMat(N, 2, 21), Y = randomMat(N, D, 22);
+    const Mat X = randomMatrix(N, 2, 21), Y = randomMatrix(N, D, 22);
     Kernel k;
     k.addRbf(2, false, 1.0, 0.5).addBias(0.1);
     const double lb = std::log(10.0);
@@ -184,7 +178,7 @@ TEST(GpLikelihoodValue, ExactMatchesDenseGaussianDensity) {
 
 TEST(GpLikelihoodValue, SparseWithInducingPointsAtTheDataEqualsExact) {
     const int N = 15;
-    const Mat X = randomMat(N, 2, 31), Y = randomMat(N, 3, 32);
+    const Mat X = randomMatrix(N, 2, 31), Y = randomMatrix(N, 3, 32);
     Kernel k;
     k.addRbf(2, true, 1.0, 0.8).addBias(0.1);
     const double lb = std::log(30.0);

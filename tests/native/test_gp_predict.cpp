@@ -15,24 +15,15 @@
 
 using namespace mp::gp;
 using mp::test::fdMaxError;
+using mp::test::randomMatrix;
 using mp::test::flat;
 using mp::test::unflat;
-
-namespace {
-Mat randn(int r, int c, unsigned seed, double scale = 1.0) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> n(0.0, scale);
-    Mat m(r, c);
-    for (int i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-    return m;
-}
-}  // namespace
 
 TEST(GpRegression, ExactGpRecoversAKnownFunction) {
     // y = sin(3x) + 0.5 x with noise sd 0.05 on 40 points of [-2, 2]; hyperparameters by maximum likelihood.
     const int N = 40;
     Mat X(N, 1), Y(N, 1);
-    const Mat noise = randn(N, 1, 7, 0.05);
+    const Mat noise = randomMatrix(N, 1, 7, 0.05);
     for (int i = 0; i < N; ++i) {
         X(i, 0) = -2.0 + 4.0 * i / (N - 1);
         Y(i, 0) = std::sin(3.0 * X(i, 0)) + 0.5 * X(i, 0) + noise(i, 0);
@@ -74,12 +65,12 @@ class PredictorCase : public ::testing::TestWithParam<Approx> {};
 
 TEST_P(PredictorCase, PredictiveDensityGradientMatchesFiniteDifferences) {
     const int N = 20, q = 3, D = 4;
-    const Mat X = randn(N, q, 1), Y = randn(N, D, 2), Xu = randn(6, q, 3);
+    const Mat X = randomMatrix(N, q, 1), Y = randomMatrix(N, D, 2), Xu = randomMatrix(6, q, 3);
     Kernel k;
     k.addRbf(q, true, 1.2, 0.6).addLinear(q, true, 0.3).addBias(0.1).addWhite(0.01);
-    const GpPredictor p = GpPredictor::make(k, std::log(15.0), X, Y, GetParam(), Xu, randn(1, D, 4));
+    const GpPredictor p = GpPredictor::make(k, std::log(15.0), X, Y, GetParam(), Xu, randomMatrix(1, D, 4));
     PredictorWorkspace ws(p);
-    const Eigen::RowVectorXd x0 = randn(1, q, 5), y0 = randn(1, D, 6);
+    const Eigen::RowVectorXd x0 = randomMatrix(1, q, 5), y0 = randomMatrix(1, D, 6);
     Eigen::RowVectorXd dx = Eigen::RowVectorXd::Zero(q), dy = Eigen::RowVectorXd::Zero(D);
     RowRef rdx(dx), rdy(dy);
     gpPredictiveLogDensity(p, x0, y0, &rdx, &rdy, ws);
@@ -97,7 +88,7 @@ TEST_P(PredictorCase, PredictiveDensityGradientMatchesFiniteDifferences) {
 
 TEST_P(PredictorCase, SparseMeanMatchesExactWithInducingPointsAtTheData) {
     const int N = 12, q = 2;
-    const Mat X = randn(N, q, 8), Y = randn(N, 2, 9);
+    const Mat X = randomMatrix(N, q, 8), Y = randomMatrix(N, 2, 9);
     Kernel k;
     k.addRbf(q, true, 1.0, 0.7).addBias(0.1);
     const GpPredictor exact = GpPredictor::make(k, std::log(20.0), X, Y, Approx::Exact, Mat(), Eigen::RowVectorXd::Zero(2));
@@ -105,7 +96,7 @@ TEST_P(PredictorCase, SparseMeanMatchesExactWithInducingPointsAtTheData) {
     PredictorWorkspace we(exact), wo(other);
     Eigen::RowVectorXd me(2), mo(2);
     for (int i = 0; i < 5; ++i) {
-        const Eigen::RowVectorXd x = randn(1, q, 100 + i);
+        const Eigen::RowVectorXd x = randomMatrix(1, q, 100 + i);
         const double ve = gpPredict(exact, x, me, we), vo = gpPredict(other, x, mo, wo);
         EXPECT_LT((me - mo).cwiseAbs().maxCoeff(), 1e-3);
         EXPECT_NEAR(ve, vo, 1e-3);
@@ -116,17 +107,17 @@ INSTANTIATE_TEST_SUITE_P(AllApproximations, PredictorCase, ::testing::Values(App
                          [](const auto& info) { return std::string(approxName(info.param)); });
 
 TEST(GpPredictorIo, SaveLoadKeepsPredictions) {
-    const Mat X = randn(30, 2, 1), Y = randn(30, 3, 2);
+    const Mat X = randomMatrix(30, 2, 1), Y = randomMatrix(30, 3, 2);
     Kernel k;
     k.addRbf(2, true).addBias(0.1);
-    const GpPredictor p = GpPredictor::make(k, std::log(10.0), X, Y, Approx::Fitc, X.topRows(8), randn(1, 3, 3));
+    const GpPredictor p = GpPredictor::make(k, std::log(10.0), X, Y, Approx::Fitc, X.topRows(8), randomMatrix(1, 3, 3));
     mp::io::Container c("test");
     p.save(c, "p/");
     const std::vector<uint8_t> bytes = c.serialize();
     const GpPredictor l = GpPredictor::load(mp::io::Container::parse(bytes.data(), bytes.size()), "p/");
     PredictorWorkspace wp(p), wl(l);
     Eigen::RowVectorXd a(3), b(3);
-    const Eigen::RowVectorXd x = randn(1, 2, 4);
+    const Eigen::RowVectorXd x = randomMatrix(1, 2, 4);
     EXPECT_NEAR(gpPredict(p, x, a, wp), gpPredict(l, x, b, wl), 1e-4);
     EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-4);
     mp::io::Container bad("test");
@@ -145,8 +136,8 @@ TEST(GpDynamics, PriorGradientMatchesFiniteDifferencesAndNeverCrossesSequences) 
         EXPECT_NE(tr.to[i], 5);  // frame 5 starts a sequence: never a target
         EXPECT_NE(tr.to[i], 6);
     }
-    const Mat X = randn(10, q, 3);
-    const Mat Xu = randn(3, q, 4);
+    const Mat X = randomMatrix(10, q, 3);
+    const Mat Xu = randomMatrix(3, q, 4);
     Kernel k;
     k.addRbf(q, false, 1.0, 1.0).addLinear(q, false, 0.5).addBias(0.1);
     for (Approx a : {Approx::Exact, Approx::Dtc, Approx::Fitc}) {
@@ -190,7 +181,7 @@ TEST(GpDynamics, PriorIsTheGpOfWithinSequencePairsPlusFirstPointPriors) {
 TEST(GpMlp, BackwardMatchesFiniteDifferencesAndForwardOneMatchesBatch) {
     Mlp m(5, 4, 2);
     m.initRandom(3);
-    const Mat U = randn(7, 5, 1), R = randn(7, 2, 2);
+    const Mat U = randomMatrix(7, 5, 1), R = randomMatrix(7, 2, 2);
     Vec g = Vec::Zero(m.numParams());
     m.backward(U, R, g);
     m.addWeightDecayGrad(0.3, g);
@@ -227,8 +218,8 @@ TEST(GpViterbi, ReturnsTheBestPathOfAHandCheckedProblem) {
     logTrans << std::log(0.5), std::log(0.5), std::log(0.5), std::log(0.5);
     EXPECT_EQ(viterbi(logTrans, logEmit, init), (std::vector<int>{0, 1, 0}));
     // Against brute force on a random 3-state, 5-frame problem.
-    const Mat A = randn(3, 3, 1), E = randn(5, 3, 2);
-    const Vec I = randn(3, 1, 3);
+    const Mat A = randomMatrix(3, 3, 1), E = randomMatrix(5, 3, 2);
+    const Vec I = randomMatrix(3, 1, 3);
     double best = -1e300;
     std::vector<int> bestPath;
     for (int code = 0; code < 243; ++code) {
