@@ -5,7 +5,6 @@
 #include <Eigen/LU>
 
 #include <cmath>
-#include <random>
 
 #include "gp/gp_likelihood.hpp"
 #include "gp/kernel.hpp"

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "gp/dynamics.hpp"
 #include "gp/mlp.hpp"
