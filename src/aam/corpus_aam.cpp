@@ -145,6 +145,17 @@ int flagImplausibleFrames(const AamModel& model, io::CorpusClip& clip, float max
     return flagged;
 }
 
+void centreOnClipMean(io::CorpusClip& clip) {
+    Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(clip.aam.cols());
+    long count = 0;
+    for (Eigen::Index t = 0; t < clip.aam.rows(); ++t)
+        if (clip.usable[size_t(t)] && clip.aam.row(t).allFinite()) sum += clip.aam.row(t).cast<double>(), ++count;
+    if (!count) return;
+    const Eigen::RowVectorXf mean = (sum / double(count)).cast<float>();
+    for (Eigen::Index t = 0; t < clip.aam.rows(); ++t)
+        if (clip.usable[size_t(t)]) clip.aam.row(t) -= mean;
+}
+
 namespace {
 
 // Sums from which one method's TrackingFigures are made.

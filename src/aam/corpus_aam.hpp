@@ -41,6 +41,14 @@ Eigen::MatrixXf clipParams(const AamModel& model, const io::CorpusClip& clip, co
 // they are marked unusable (landmarks and parameters NaN). Returns how many.
 int flagImplausibleFrames(const AamModel& model, io::CorpusClip& clip, float maxSd);
 
+// Subtracts from every usable frame's parameters the clip's mean over its
+// usable frames, so that a clip varies about the AAM's mean face. On GRID most
+// parameter variance is per recording session (lighting, head position), which
+// no audio can predict; centring leaves the speech, blinks and head motion
+// within the clip, as per-utterance CMN does for the MFCCs. No-op for a clip
+// without usable frames.
+void centreOnClipMean(io::CorpusClip& clip);
+
 // One way of getting parameters, judged on held-out frames against dlib and the video.
 struct TrackingFigures {
     long frames = 0;

@@ -153,9 +153,16 @@ int project(int argc, char** argv) {
                 "mark frames unusable whose parameters lie beyond K standard deviations of the AAM's training "
                 "parameters (faces the model cannot explain; 0 keeps all)",
                 "8");
+    args.option("centre", "C",
+                "clip: centre each clip's parameters on its own mean, removing per-session lighting and head "
+                "position that audio cannot predict (what training a talking face wants); none: keep them as "
+                "projected",
+                "clip");
     if (!args.parse(argc, argv)) return 0;
     if (!args.has("output")) throw UsageError("missing -o CORPUS2");
     const double maxSd = args.getDouble("max-sd");
+    const std::string centring = args.get("centre");
+    if (centring != "clip" && centring != "none") throw UsageError("--centre must be clip or none");
     const aam::AamModel model = aam::AamModel::load(args.get("MODEL"));
     const aam::ParamSource source = aam::parseParamSource(args.get("method"));
     io::Corpus corpus = io::loadCorpus(args.get("CORPUS"));
@@ -166,6 +173,7 @@ int project(int argc, char** argv) {
         auto& clip = corpus.clips[c];
         clip.aam = aam::clipParams(model, clip, aam::readVideoFrames(clip.source), source, &fitter);
         if (maxSd > 0) flagged[c] = aam::flagImplausibleFrames(model, clip, float(maxSd));
+        if (centring == "clip") aam::centreOnClipMean(clip);
         progress.advance();
     });
     progress.finish();
@@ -173,9 +181,10 @@ int project(int argc, char** argv) {
         if (flagged[c])
             std::fprintf(stderr, "%s: %d frames beyond %g sd of the AAM's parameters marked unusable\n",
                          corpus.clips[c].id.c_str(), flagged[c], maxSd);
+    corpus.aamCentring = centring;
     io::saveCorpus(corpus, args.get("output"));
-    std::fprintf(stderr, "%zu clips, %d parameters per frame -> %s\n", corpus.clips.size(), model.paramCount(),
-                 args.get("output").c_str());
+    std::fprintf(stderr, "%zu clips, %d parameters per frame (centring: %s) -> %s\n", corpus.clips.size(),
+                 model.paramCount(), centring.c_str(), args.get("output").c_str());
     return 0;
 }
 

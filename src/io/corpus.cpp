@@ -68,6 +68,9 @@ Container corpusToContainer(const Corpus& corpus) {
     c.setMeta("video_width", std::to_string(corpus.videoWidth));
     c.setMeta("video_height", std::to_string(corpus.videoHeight));
     c.setMeta("mfcc_preset", corpus.mfccPreset);
+    if (corpus.aamCentring != "none" && corpus.aamCentring != "clip")
+        throw std::invalid_argument("corpus aam_centring must be 'none' or 'clip', not '" + corpus.aamCentring + "'");
+    c.setMeta("aam_centring", corpus.aamCentring);
     return c;
 }
 
@@ -78,6 +81,9 @@ Corpus corpusFromContainer(const Container& c) {
     corpus.videoWidth = static_cast<int>(c.metaNumber("video_width"));
     corpus.videoHeight = static_cast<int>(c.metaNumber("video_height"));
     corpus.mfccPreset = c.meta("mfcc_preset");
+    if (c.hasMeta("aam_centring")) corpus.aamCentring = c.meta("aam_centring");
+    if (corpus.aamCentring != "none" && corpus.aamCentring != "clip")
+        throw FormatError("corpus aam_centring '" + corpus.aamCentring + "' is neither 'none' nor 'clip'");
     if (!(corpus.fps > 0)) throw FormatError("corpus fps must be positive");
     for (const auto& id : splitIds(c.meta("clips"))) {
         CorpusClip clip;

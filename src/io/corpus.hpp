@@ -8,6 +8,9 @@
 //   fps          video frame rate (25 for GRID); row t of every array is frame t
 //   video_width, video_height   frame size in pixels (landmarks are in these pixels)
 //   mfcc_preset  name of the MFCC configuration the `mfcc` arrays were made with
+//   aam_centring how the `aam` arrays were made: "none" (as projected) or "clip"
+//                (each clip centred on its own mean, aam::centreOnClipMean);
+//                absent in files without AAM parameters or made before centring existed ("none")
 //   source/<id>  the video path the clip was built from, as given
 // Arrays, per clip (T = number of video frames):
 //   <id>/landmarks  f32 [T, 136]  x0, y0, ..., x67, y67; NaN where not usable
@@ -43,6 +46,7 @@ struct Corpus {
     int videoWidth = 0, videoHeight = 0;
     double fps = 25;
     std::string mfccPreset;
+    std::string aamCentring = "none";  // see aam_centring above
 
     const CorpusClip* find(const std::string& id) const;  // nullptr if absent
 };

@@ -103,6 +103,7 @@ Model trainModel(const io::Corpus& corpus, const std::vector<std::string>& clipI
     for (const auto& id : clipIds) ids += (ids.empty() ? "" : ",") + id;
     m.info["training_clips"] = ids;
     m.info["training_frames"] = std::to_string(seqs.frames);
+    m.info["aam_centring"] = corpus.aamCentring;
     return m;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -314,4 +315,22 @@ TEST(AamCorpus, FramesBeyondTheModelsRangeAreMarkedUnusable) {
     EXPECT_FALSE(c.aam.row(4).allFinite());
     EXPECT_TRUE(c.landmarks.topRows(4).allFinite());
     EXPECT_FLOAT_EQ(c.aam(3, 0), 7.5f * std::sqrt(m.paramVariance()[0]));
+}
+
+TEST(AamCorpus, CentringRemovesTheClipMeanOfUsableFramesOnly) {
+    mp::io::CorpusClip c;
+    c.aam = Eigen::MatrixXf::Random(6, 4);
+    c.aam.row(2).setConstant(std::numeric_limits<float>::quiet_NaN());  // no face
+    c.aam.row(5).setConstant(1000.f);                                   // unusable: must not enter the mean
+    c.usable = {1, 1, 0, 1, 1, 0};
+    const Eigen::MatrixXf before = c.aam;
+    Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(4);
+    for (int t : {0, 1, 3, 4}) mean += before.row(t) / 4.f;
+    mp::aam::centreOnClipMean(c);
+    for (int t : {0, 1, 3, 4}) EXPECT_TRUE(c.aam.row(t).isApprox(before.row(t) - mean, 1e-6f)) << t;
+    EXPECT_TRUE(c.aam.row(2).array().isNaN().all());
+    EXPECT_EQ(c.aam.row(5), before.row(5));
+    Eigen::RowVectorXf after = Eigen::RowVectorXf::Zero(4);
+    for (int t : {0, 1, 3, 4}) after += c.aam.row(t);
+    EXPECT_LT(after.cwiseAbs().maxCoeff(), 1e-5f);
 }

@@ -40,6 +40,7 @@ Corpus sampleCorpus() {
     c.videoHeight = 288;
     c.fps = 25;
     c.mfccPreset = "model";
+    c.aamCentring = "clip";
     c.clips = {sampleClip("bbaf2n", 6, true), sampleClip("lwae8n", 4, false)};
     return c;
 }
@@ -71,6 +72,7 @@ TEST(Corpus, RoundTripsThroughAFile) {
     EXPECT_EQ(out.videoHeight, 288);
     EXPECT_EQ(out.fps, 25);
     EXPECT_EQ(out.mfccPreset, "model");
+    EXPECT_EQ(out.aamCentring, "clip");
     ASSERT_EQ(out.clips.size(), 2u);
     for (size_t i = 0; i < 2; ++i) {
         const CorpusClip &a = in.clips[i], &b = out.clips[i];
@@ -103,6 +105,16 @@ TEST(Corpus, WritesTheDocumentedLayout) {
     EXPECT_EQ(c.array("bbaf2n/mfcc").shape, (std::vector<uint64_t>{6, 13}));
     EXPECT_EQ(c.array("bbaf2n/aam").shape, (std::vector<uint64_t>{6, 7}));
     EXPECT_FALSE(c.has("lwae8n/aam"));
+    EXPECT_EQ(c.meta("aam_centring"), "clip");
+}
+
+TEST(Corpus, FilesWithoutACentringEntryReadAsUncentred) {
+    const auto full = mp::io::corpusToContainer(sampleCorpus());
+    mp::io::Container old;  // as written before the entry existed
+    for (const auto& [key, value] : full.allMeta())
+        if (key != "aam_centring") old.setMeta(key, value);
+    for (const auto& [name, array] : full.arrays()) old.put(name, array);
+    EXPECT_EQ(mp::io::corpusFromContainer(old).aamCentring, "none");
 }
 
 TEST(Corpus, RejectsInconsistentClipsOnSave) {
@@ -127,11 +139,17 @@ TEST(Corpus, RejectsInconsistentClipsOnSave) {
     c = sampleCorpus();
     c.clips[1].id = c.clips[0].id;
     EXPECT_NE(saveError(c).find("appears twice"), std::string::npos);
+    c = sampleCorpus();
+    c.aamCentring = "session";
+    EXPECT_NE(saveError(c).find("aam_centring"), std::string::npos);
 }
 
 TEST(Corpus, RejectsOtherKindsAndBrokenFilesOnLoad) {
     auto c = mp::io::corpusToContainer(sampleCorpus());
     c.putMatrix("lwae8n/mfcc", Eigen::MatrixXf::Zero(5, 13));  // rows no longer match the frames
+    EXPECT_THROW(mp::io::corpusFromContainer(c), mp::io::FormatError);
+    c = mp::io::corpusToContainer(sampleCorpus());
+    c.setMeta("aam_centring", "session");
     EXPECT_THROW(mp::io::corpusFromContainer(c), mp::io::FormatError);
     mp::io::Container other("mouthpiece-model", 1);
     try {
