@@ -49,8 +49,10 @@ int cmdEval(int argc, char** argv) {
     args.option("train", "T", "training clips per run", "50");
     args.option("test", "S", "test clips per run (disjoint from the training clips)", "20");
     args.option("seed", "N", "run r draws its clips and seeds its methods with N + r", "1");
-    args.option("methods", "LIST", "comma-separated, from sgplvm-a, sgplvm-b, voice-puppetry, mean, energy, ridge, knn",
-                "sgplvm-a,sgplvm-b,voice-puppetry,mean,energy,ridge,knn");
+    args.option("methods", "LIST",
+                "comma-separated, from sgplvm-a, sgplvm-b (the paper's initialisations, refined), sgplvm-bc (the "
+                "back-constraint alone), voice-puppetry, mean, energy, ridge, knn",
+                "sgplvm-a,sgplvm-b,sgplvm-bc,voice-puppetry,mean,energy,ridge,knn");
     args.option("sgplvm-iterations", "N", "SGPLVM joint optimisation iterations", "200");
     args.option("inducing", "M", "inducing points per SGPLVM observation GP", "100");
     args.option("dyn-inducing", "M", "inducing points of the SGPLVM dynamics GP", "50");

@@ -24,7 +24,7 @@ const std::vector<std::pair<std::string, std::string>>& baselineNames() {
     return names;
 }
 
-bool isSgplvm(const std::string& name) { return name == "sgplvm-a" || name == "sgplvm-b"; }
+bool isSgplvm(const std::string& name) { return name == "sgplvm-a" || name == "sgplvm-b" || name == "sgplvm-bc"; }
 
 // The baselines of standardMethods() (their validated settings) by protocol name.
 std::map<std::string, std::unique_ptr<AudioToVisual>> baselines(uint64_t seed) {
@@ -122,8 +122,8 @@ io::Json pairedTests(const std::vector<double>& a, const std::vector<double>& b)
 }  // namespace
 
 const std::vector<std::string>& protocolMethodNames() {
-    static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "voice-puppetry", "mean",
-                                                   "energy",   "ridge",    "knn"};
+    static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "sgplvm-bc", "voice-puppetry",
+                                                   "mean",     "energy",   "ridge",     "knn"};
     return names;
 }
 
@@ -139,9 +139,11 @@ void ProtocolConfig::validate() const {
     if (methods.empty()) throw std::invalid_argument("no methods to evaluate");
     for (size_t i = 0; i < methods.size(); ++i) {
         const auto& all = protocolMethodNames();
-        if (std::find(all.begin(), all.end(), methods[i]) == all.end())
-            throw std::invalid_argument("unknown method '" + methods[i] + "' (known: sgplvm-a, sgplvm-b, "
-                                        "voice-puppetry, mean, energy, ridge, knn)");
+        if (std::find(all.begin(), all.end(), methods[i]) == all.end()) {
+            std::string known;
+            for (const auto& n : all) known += (known.empty() ? "" : ", ") + n;
+            throw std::invalid_argument("unknown method '" + methods[i] + "' (known: " + known + ")");
+        }
         if (std::find(methods.begin(), methods.begin() + long(i), methods[i]) != methods.begin() + long(i))
             throw std::invalid_argument("method '" + methods[i] + "' is listed twice");
     }
@@ -312,7 +314,6 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
 
     SgplvmMethod::Options sgOptions{config.sgplvm, {}, hooks.onSgplvmIteration};
     sgOptions.training.sgplvm.seed = split.seed;
-    sgOptions.synthesis.refineIterations = config.refineIterations;
     SgplvmMethod sgplvm(aam, sgOptions);
     auto others = baselines(split.seed);
     for (const auto& name : config.methods) {
@@ -326,7 +327,10 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
                                          std::to_string(seqs.frames) + " frames, final objective " +
                                          sgplvm.model().info.at("final_objective");
             }
-            sgplvm.setInit(name == "sgplvm-a" ? synth::LatentInit::BackConstraint : synth::LatentInit::Hmm);
+            if (name == "sgplvm-b")
+                sgplvm.setVariant(name, synth::LatentInit::Hmm, config.refineIterations);
+            else
+                sgplvm.setVariant(name, synth::LatentInit::BackConstraint, name == "sgplvm-bc" ? 0 : config.refineIterations);
             keep(name, sgplvm, scoreMethod(sgplvm, test, reconstruct));
             continue;
         }
@@ -356,7 +360,7 @@ io::Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& con
     for (const auto& a : config.methods) {
         if (!isSgplvm(a)) continue;
         for (const auto& b : config.methods) {
-            if (b == a || (a == "sgplvm-b" && b == "sgplvm-a" && tests.has("sgplvm-a vs sgplvm-b"))) continue;
+            if (b == a || tests.has(b + " vs " + a)) continue;
             io::Json perMetric = io::Json::object();
             for (const auto& metric : protocolMetricNames())
                 perMetric.set(metric, pairedTests(series(a, metric), series(b, metric)));

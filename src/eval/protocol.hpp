@@ -21,8 +21,9 @@
 
 namespace mp::eval {
 
-// Methods of the comparison by their protocol names:
-// sgplvm-a, sgplvm-b, voice-puppetry, mean, energy, ridge, knn.
+// Methods of the comparison by their protocol names: sgplvm-a, sgplvm-b
+// (the paper's two initialisations, each refined), sgplvm-bc (the
+// back-constraint alone, no refinement), voice-puppetry, mean, energy, ridge, knn.
 const std::vector<std::string>& protocolMethodNames();
 // The four scores of every method (evaluate.hpp), as named in results.json.
 const std::vector<std::string>& protocolMetricNames();  // rms_aam, lmd_px, mouth_corr, rms_delta

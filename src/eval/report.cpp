@@ -12,7 +12,7 @@
 namespace mp::eval {
 namespace {
 
-const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#bcbd22", "#9467bd", "#8c564b"};
+const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#bcbd22", "#9467bd", "#8c564b", "#17becf"};
 
 std::string fmt(double v, int digits = 3) {
     if (!std::isfinite(v)) return "&ndash;";
@@ -247,7 +247,7 @@ std::string exampleSection(const ReportInputs& in) {
                     "parameters, against the opening of the tracked landmarks (black; gaps are frames without a "
                     "usable face). Dashed: the same from the AAM parameters of the tracked face, the best any method "
                     "predicting AAM parameters can do.</p>";
-    for (const char* m : {"voice-puppetry", "sgplvm-a", "sgplvm-b", "ridge"})
+    for (const char* m : {"voice-puppetry", "sgplvm-a", "sgplvm-b", "sgplvm-bc", "ridge"})
         if (openings.count(m))
             s += "<div>" + trajectoryChart(truth, truthAam, openings[m], m, colourOf(in.config, m), lo, hi) + "</div>";
 
@@ -307,7 +307,8 @@ std::string reportHtml(const ReportInputs& in) {
          " with " + std::to_string(int(sg.at("inducing").number())) + " inducing points, " +
          std::to_string(int(sg.at("iterations").number())) + " training iterations, " +
          std::to_string(int(sg.at("refine_iterations").number())) +
-         " refinement iterations at synthesis; A and B share one trained model per run.</p>";
+         " refinement iterations at synthesis (none for sgplvm-bc, the back-constraint alone); its variants share one "
+         "trained model per run.</p>";
     s += "<p>Scores: <b>rms_aam</b> RMS error of the AAM parameters over usable test frames; <b>lmd_px</b> mean "
          "distance (pixels) of the 20 mouth landmarks reconstructed from the parameters, against the tracked ones "
          "brought to the AAM's reference pose by a similarity alignment per frame (head motion removed); <b>mouth_corr</b> correlation of predicted and tracked mouth opening per "

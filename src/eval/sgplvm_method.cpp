@@ -35,10 +35,6 @@ Eigen::MatrixXd SgplvmMethod::predict(const Eigen::MatrixXd& audio) const {
     return synth::synthesizeFeatures(model_, audio.cast<float>(), options_.synthesis).params.cast<double>();
 }
 
-std::string SgplvmMethod::name() const {
-    return options_.synthesis.init == synth::LatentInit::BackConstraint ? "sgplvm-a" : "sgplvm-b";
-}
-
 const synth::Model& SgplvmMethod::model() const {
     if (!trained_) throw std::logic_error("sgplvm: model() before train()");
     return model_;

@@ -2,8 +2,10 @@
 // The shared GP-LVM (Deena & Galata) as a method of the comparison: trained
 // on the given normalised audio and visual sequences exactly as a model file
 // is (synth::modelFromSequences), predicting with offline synthesis from
-// either initialisation of the paper. One training serves both: setInit()
-// switches SGPLVM A (back-constraint) and B (Viterbi over latent states).
+// either initialisation of the paper. One training serves every variant:
+// setVariant() switches SGPLVM A (back-constraint, then refinement), B
+// (Viterbi over latent states, then refinement) and BC (the back-constraint
+// alone, X* = g(Y*), what live synthesis with no look-ahead gives).
 #include "eval/audio_to_visual.hpp"
 #include "synth/synthesizer.hpp"
 #include "synth/train.hpp"
@@ -22,10 +24,14 @@ public:
 
     void train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) override;
     Eigen::MatrixXd predict(const Eigen::MatrixXd& audio) const override;
-    // "sgplvm-a" or "sgplvm-b", after the current initialisation.
-    std::string name() const override;
+    // The current variant's name: "sgplvm-a" until setVariant() says otherwise.
+    std::string name() const override { return name_; }
 
-    void setInit(synth::LatentInit init) { options_.synthesis.init = init; }
+    void setVariant(std::string name, synth::LatentInit init, int refineIterations) {
+        name_ = std::move(name);
+        options_.synthesis.init = init;
+        options_.synthesis.refineIterations = refineIterations;
+    }
     bool trained() const { return trained_; }
     const synth::Model& model() const;  // throws std::logic_error before train()
     double trainingSeconds() const { return trainingSeconds_; }
@@ -33,6 +39,7 @@ public:
 private:
     Options options_;
     synth::Model model_;
+    std::string name_ = "sgplvm-a";
     bool trained_ = false;
     double trainingSeconds_ = 0;
 };

@@ -124,7 +124,7 @@ TEST(EvalProtocol, ReducedProtocolOnRealClips) {
     EXPECT_TRUE(m.at("mean").at("mouth_corr").isNull());
     EXPECT_LT(score("ridge", "rms_aam"), score("mean", "rms_aam"));
     EXPECT_LT(score("ridge", "lmd_px"), score("mean", "lmd_px"));
-    for (const char* method : {"ridge", "sgplvm-a", "sgplvm-b", "voice-puppetry"})
+    for (const char* method : {"ridge", "sgplvm-a", "sgplvm-b", "sgplvm-bc", "voice-puppetry"})
         EXPECT_GT(score(method, "mouth_corr"), 0.3) << method;
     // Landmarks are compared at the AAM's reference pose: errors of a pixel or two, not head motion.
     for (const auto& name : mp::eval::protocolMethodNames()) EXPECT_LT(score(name.c_str(), "lmd_px"), 5.0) << name;

@@ -1,6 +1,11 @@
 // Streaming synthesis on held-out clips: per-frame cost and accuracy as a
-// function of the look-ahead, against offline synthesis A and B and the
-// mean-face predictor. Truth: the corpus's AAM parameters and dlib landmarks.
+// function of the look-ahead, against offline synthesis A and B, the
+// mean-face predictor and ridge regressions trained on the model's own
+// training clips (its info/training_clips), one with the eval protocol's
+// window (3 past, 3 future frames) and one with the back-constraint's
+// (3 past, 1 future), and a "mouth oracle" regression from the tracked mouth
+// itself, which bounds what knowing the mouth alone can explain of the face.
+// Truth: the corpus's AAM parameters and dlib landmarks.
 //
 // usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]
 //   CLIP_LIST defaults to models/splits/test.txt, ITERATIONS to 20.
@@ -11,10 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "eval/baselines.hpp"
 #include "eval/metrics.hpp"
+#include "eval/protocol.hpp"
 #include "io/audio_file.hpp"
 #include "io/corpus.hpp"
 #include "synth/synthesizer.hpp"
+#include "synth/train.hpp"
 
 using namespace mp;
 
@@ -23,6 +31,7 @@ namespace {
 struct Clip {
     const io::CorpusClip* truth;
     io::AudioData audio;
+    eval::EvalSequence seq;  // normalised MFCC; tracked landmarks aligned to the AAM's reference pose
 };
 
 struct Score {
@@ -31,19 +40,20 @@ struct Score {
     long frames = 0;
 
     // Frames with a usable face, up to the shorter of the two tracks.
-    void add(const io::CorpusClip& c, const Eigen::MatrixXf& p, const Eigen::MatrixXf& lm) {
+    void add(const Clip& clip, const Eigen::MatrixXf& p, const Eigen::MatrixXf& lm) {
+        const io::CorpusClip& c = *clip.truth;
         std::vector<int> rows;
         for (Eigen::Index t = 0; t < std::min<Eigen::Index>(p.rows(), c.frames()); ++t)
             if (c.usable[t]) rows.push_back(int(t));
-        auto take = [&](const Eigen::MatrixXf& m) {
+        auto take = [&](const auto& m) {
             Eigen::MatrixXd out(rows.size(), m.cols());
-            for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]).cast<double>();
+            for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]).template cast<double>();
             return out;
         };
         params.push_back(take(p));
         truthParams.push_back(take(c.aam));
         landmarks.push_back(take(lm));
-        truthLandmarks.push_back(take(c.landmarks));
+        truthLandmarks.push_back(take(clip.seq.landmarks));
     }
     double mouthCorr() const {
         double sum = 0;
@@ -67,6 +77,16 @@ std::vector<std::string> readIds(const std::string& path) {
     return ids;
 }
 
+std::vector<std::string> splitIds(const std::string& csv) {
+    std::vector<std::string> ids;
+    for (size_t start = 0; start < csv.size();) {
+        const size_t end = std::min(csv.find(',', start), csv.size());
+        ids.push_back(csv.substr(start, end - start));
+        start = end + 1;
+    }
+    return ids;
+}
+
 double now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -87,7 +107,7 @@ int main(int argc, char** argv) {
         for (const auto& id : ids) {
             const io::CorpusClip* c = corpus.find(id);
             if (!c || c->aam.rows() != c->frames()) continue;
-            clips.push_back({c, io::readAudio(c->source)});
+            clips.push_back({c, io::readAudio(c->source), eval::evalSequenceOf(*c, model.cmvn, model.aam)});
         }
         if (clips.empty()) throw std::runtime_error("none of the listed clips has AAM parameters in the corpus");
 
@@ -98,7 +118,7 @@ int main(int argc, char** argv) {
             Eigen::MatrixXf p = meanParams.replicate(c.truth->frames(), 1);
             Eigen::MatrixXf lm(p.rows(), 2 * model.landmarkCount());
             for (Eigen::Index t = 0; t < p.rows(); ++t) lm.row(t) = model.aam.shapeFromParams(p.row(t).transpose()).transpose();
-            mean.add(*c.truth, p, lm);
+            mean.add(c, p, lm);
         }
         const double meanRms = eval::rmsError(mean.params, mean.truthParams);
 
@@ -124,9 +144,65 @@ int main(int argc, char** argv) {
                                                  c.audio.sampleRate, opt);
                 s.seconds += now() - t0;
                 s.frames += r.frames();
-                s.add(*c.truth, r.params, r.landmarks);
+                s.add(c, r.params, r.landmarks);
             }
             print(init == synth::LatentInit::BackConstraint ? "offline-A" : "offline-B", s);
+        }
+
+        const auto trained = model.info.find("training_clips");
+        if (trained == model.info.end()) {
+            std::printf("(no ridge reference: the model does not list its training clips)\n");
+        } else {
+            const auto trainIds = splitIds(trained->second);
+            auto scoreRidge = [&](const char* name, eval::RidgeRegression::Options options,
+                                  const std::vector<Eigen::MatrixXd>& inputs, const std::vector<Eigen::MatrixXd>& visual,
+                                  const std::function<Eigen::MatrixXd(const Clip&)>& inputOf) {
+                eval::RidgeRegression ridge(options);
+                ridge.train(inputs, visual);
+                Score s;
+                for (const auto& c : clips) {
+                    const Eigen::MatrixXf p = ridge.predict(inputOf(c)).cast<float>();
+                    Eigen::MatrixXf lm(p.rows(), 2 * model.landmarkCount());
+                    for (Eigen::Index t = 0; t < p.rows(); ++t)
+                        lm.row(t) = model.aam.shapeFromParams(p.row(t).transpose()).transpose();
+                    s.add(c, p, lm);
+                }
+                print(name, s);
+            };
+            const auto seqs =
+                synth::trainingSequences(corpus, trainIds, model.cmvn, synth::TrainOptions{}.minSegment);
+            std::vector<Eigen::MatrixXd> audio, visual;
+            for (size_t i = 0; i < seqs.audio.size(); ++i)
+                audio.push_back(seqs.audio[i].cast<double>()), visual.push_back(seqs.visual[i].cast<double>());
+            for (const auto& [name, future] : {std::pair{"ridge-3+3", 3}, std::pair{"ridge-3+1", 1}}) {
+                eval::RidgeRegression::Options ro;
+                ro.after = future;
+                scoreRidge(name, ro, audio, visual, [](const Clip& c) { return c.seq.audio; });
+            }
+
+            // Mouth oracle: the same regression from the frame's own tracked mouth
+            // (aligned points 48-67) instead of audio; what a predictor that knew
+            // the mouth exactly, and nothing else of the face, would reach.
+            auto mouthOf = [](const eval::EvalSequence& seq) {
+                Eigen::MatrixXd m = seq.landmarks.middleCols(2 * eval::landmarks68::kMouthFirst, 2 * eval::landmarks68::kMouthPoints);
+                for (Eigen::Index t = 0; t < m.rows(); ++t)
+                    if (!seq.usable[size_t(t)]) m.row(t).setZero();
+                return m;
+            };
+            std::vector<Eigen::MatrixXd> mouths, mouthVisual;
+            for (const auto& id : trainIds) {
+                const io::CorpusClip* clip = corpus.find(id);
+                if (!clip || clip->aam.rows() != clip->frames()) continue;
+                const auto seq = eval::evalSequenceOf(*clip, model.cmvn, model.aam);
+                std::vector<Eigen::Index> rows;
+                for (Eigen::Index t = 0; t < seq.visual.rows(); ++t)
+                    if (seq.usable[size_t(t)]) rows.push_back(t);
+                mouths.push_back(mouthOf(seq)(rows, Eigen::all));
+                mouthVisual.push_back(seq.visual(rows, Eigen::all));
+            }
+            eval::RidgeRegression::Options oracle;
+            oracle.before = oracle.after = 0;
+            scoreRidge("mouth-oracle", oracle, mouths, mouthVisual, [&](const Clip& c) { return mouthOf(c.seq); });
         }
 
         for (int k : {0, 1, 2, 4, 8}) {
@@ -148,7 +224,7 @@ int main(int argc, char** argv) {
                 const Eigen::Index T = Eigen::Index(p.size() / model.paramCount());
                 s.frames += T;
                 using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-                s.add(*c.truth, Eigen::Map<RowMat>(p.data(), T, model.paramCount()),
+                s.add(c, Eigen::Map<RowMat>(p.data(), T, model.paramCount()),
                       Eigen::Map<RowMat>(lm.data(), T, 2 * model.landmarkCount()));
             }
             const std::string name = "stream-K" + std::to_string(k);
