@@ -107,7 +107,7 @@ AamModel trainFromCorpus(const io::Corpus& corpus, const std::vector<std::string
     progress.finish();
     backgrounds.erase(std::remove_if(backgrounds.begin(), backgrounds.end(), [](const Image& im) { return im.empty(); }),
                       backgrounds.end());
-    return trainer.build(textures, pickedShapes, medianImage(backgrounds));
+    return trainer.build(textures, pickedShapes, medoidImage(backgrounds));
 }
 
 ParamSource parseParamSource(const std::string& name) {

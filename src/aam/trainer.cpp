@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "aam/quantise.hpp"
@@ -143,6 +145,18 @@ Image medianImage(const std::vector<Image>& images) {
         std::copy_n(&images[luma[luma.size() / 2].second].rgb[3 * p], 3, &out.rgb[3 * p]);
     }
     return out;
+}
+
+Image medoidImage(const std::vector<Image>& images) {
+    const Image median = medianImage(images);
+    size_t best = 0;
+    uint64_t bestDistance = UINT64_MAX;
+    for (size_t k = 0; k < images.size(); ++k) {
+        uint64_t d = 0;
+        for (size_t i = 0; i < median.rgb.size(); ++i) d += uint64_t(std::abs(int(images[k].rgb[i]) - median.rgb[i]));
+        if (d < bestDistance) bestDistance = d, best = k;
+    }
+    return images[best];
 }
 
 }  // namespace mp::aam

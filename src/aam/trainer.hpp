@@ -45,4 +45,11 @@ private:
 // Per-pixel median (by brightness) of same-sized images: a background without the moving parts.
 Image medianImage(const std::vector<Image>& images);
 
+// The input image nearest (sum of absolute RGB differences) to their per-pixel
+// median: one real, coherent frame. The per-pixel median itself, where hair and
+// forehead meet, stitches together pixels of different frames and MPEG colour
+// fringes (an orange patch on GRID s1's forehead); the frame nearest to it has
+// the median's typical pose and lighting without the patchwork.
+Image medoidImage(const std::vector<Image>& images);
+
 }  // namespace mp::aam

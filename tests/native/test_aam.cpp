@@ -297,6 +297,15 @@ TEST(AamBackground, MedianKeepsWholeColoursOfRealFrames) {
     EXPECT_THROW(medianImage({c.frames[0], Image(10, 10)}), std::invalid_argument);
 }
 
+TEST(AamBackground, MedoidIsTheFrameNearestTheMedian) {
+    // Five real frames, one of them repeated: the repeated one is nearest the
+    // median, and the result is that frame whole.
+    const Clip& c = clip("bbaf2n");
+    const std::vector<Image> frames = {c.frames[0], c.frames[37], c.frames[37], c.frames[37], c.frames[74]};
+    EXPECT_EQ(medoidImage(frames).rgb, c.frames[37].rgb);
+    EXPECT_THROW(medoidImage({}), std::invalid_argument);
+}
+
 TEST(AamCorpus, FramesBeyondTheModelsRangeAreMarkedUnusable) {
     const AamModel& m = clipModel();
     mp::io::CorpusClip c;
