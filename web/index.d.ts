@@ -2,7 +2,9 @@
 
 /** Video frames per second of every result (one frame per 40 ms of audio). */
 export const FPS: 25;
-/** Refinement iterations per frame a stream uses unless told otherwise. */
+/** Look-ahead in frames a stream uses unless told otherwise (0: the back-constraint alone). */
+export const DEFAULT_LOOKAHEAD: number;
+/** Refinement iterations per frame a stream uses unless told otherwise (only with a look-ahead). */
 export const DEFAULT_STREAM_ITERATIONS: number;
 /** Refinement iterations of offline synthesis unless told otherwise. */
 export const DEFAULT_OFFLINE_ITERATIONS: number;
@@ -39,7 +41,7 @@ export interface SynthesisResult {
 }
 
 export interface StreamOptions {
-  /** Frames of future audio used to refine each frame (default 2; 0: back-constraint only). */
+  /** Frames of future audio used to refine each frame (default DEFAULT_LOOKAHEAD, 0: back-constraint only). */
   lookahead?: number;
   /** Refinement iterations per frame (default DEFAULT_STREAM_ITERATIONS). */
   iterations?: number;

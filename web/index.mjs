@@ -6,6 +6,11 @@
 import { loadCore } from './mouthpiece-core.mjs';
 
 export const FPS = 25;
+// Live look-ahead by default: none. Each frame is then the back-constraint's
+// X* = g(Y*) alone, which on held-out GRID clips follows the mouth better than
+// refining it under the audio GP and the dynamics (tools/bench/bench_stream.cpp,
+// models/README.md) and waits for the least audio.
+export const DEFAULT_LOOKAHEAD = 0;
 // Streaming refinement iterations per frame by default (see tools/bench/bench_synth.mjs
 // for the cost per iteration count); offline synthesis refines with 20.
 export const DEFAULT_STREAM_ITERATIONS = 5;
@@ -150,10 +155,10 @@ export class Synthesizer {
   }
 
   /**
-   * A live stream: `lookahead` frames of future audio refine each frame (0:
-   * back-constraint only), `iterations` refinement steps per frame.
+   * A live stream: `lookahead` frames of future audio refine each frame (0,
+   * the default: back-constraint only), `iterations` refinement steps per frame.
    */
-  stream({ lookahead = 2, iterations = DEFAULT_STREAM_ITERATIONS } = {}) {
+  stream({ lookahead = DEFAULT_LOOKAHEAD, iterations = DEFAULT_STREAM_ITERATIONS } = {}) {
     const model = this.#live('stream');
     const stream = new SynthStream(this.#core, model, requireInt(lookahead, 'stream: lookahead'),
                                    requireInt(iterations, 'stream: iterations'), (s) => this.#streams.delete(s));

@@ -10,7 +10,7 @@
 // in hand) with a DelayNode, so face and sound reach the listener together.
 // The microphone's speaker hears no playback: there the face simply trails
 // the voice by that latency, which `latency` reports.
-import { createSynthesizer, FPS } from './index.mjs';
+import { createSynthesizer, DEFAULT_LOOKAHEAD, FPS } from './index.mjs';
 import { FaceRenderer } from './renderer.mjs';
 import { FrameTimeline } from './timeline.mjs';
 
@@ -61,9 +61,9 @@ const workletUrl = new URL('./worklet.mjs', import.meta.url);
 const elementSources = new WeakMap();
 
 export class TalkingFace extends EventTarget {
-  // `options`: model (URL string or bytes), lookahead (frames, default 2),
-  // iterations (refinement per frame; default the package's).
-  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href, lookahead = 2, iterations } = {}) {
+  // `options`: model (URL string or bytes), lookahead (frames; default the
+  // package's, 0), iterations (refinement per frame; default the package's).
+  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href, lookahead = DEFAULT_LOOKAHEAD, iterations } = {}) {
     super();
     this.canvas = canvas;
     this.options = { model, lookahead, iterations };
