@@ -18,7 +18,7 @@ std::vector<Image> readVideoFrames(const std::string& path);
 struct CorpusTrainOptions {
     TrainingOptions aam;
     int textureFrames = 3000;   // frames whose texture enters the texture and combined PCA
-    int backgroundFrames = 100; // frames (one per clip, spread over the clips) for the median background
+    int backgroundFrames = 100; // frames (one per clip, spread over the clips); the background is the one nearest their median
 };
 
 // Trains on the frames of `clipIds` whose landmarks come from a real detection
