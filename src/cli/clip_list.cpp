@@ -3,17 +3,10 @@
 #include <sstream>
 
 #include "cli/args.hpp"
+#include "common/text.hpp"
 #include "io/atomic_file.hpp"
 
 namespace mp::cli {
-
-namespace {
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return "";
-    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-}  // namespace
 
 std::vector<std::string> readClipList(const std::string& path) {
     const auto bytes = io::readFile(path);
@@ -27,19 +20,11 @@ std::vector<std::string> readClipList(const std::string& path) {
     return ids;
 }
 
-std::vector<std::string> splitIds(const std::string& commaSeparated) {
-    std::vector<std::string> ids;
-    std::istringstream in(commaSeparated);
-    for (std::string id; std::getline(in, id, ',');)
-        if (!trim(id).empty()) ids.push_back(trim(id));
-    return ids;
-}
-
 std::vector<std::string> selectClips(const io::Corpus& corpus, const std::string& listFile, const std::string& ids,
                                      long first) {
     std::vector<std::string> chosen;
     if (!listFile.empty()) chosen = readClipList(listFile);
-    else if (!ids.empty()) chosen = splitIds(ids);
+    else if (!ids.empty()) chosen = splitTrimmed(ids, ',');
     else
         for (const auto& c : corpus.clips) chosen.push_back(c.id);
     for (const auto& id : chosen)

@@ -9,7 +9,6 @@
 namespace mp::cli {
 
 std::vector<std::string> readClipList(const std::string& path);
-std::vector<std::string> splitIds(const std::string& commaSeparated);
 // --clips FILE or --clip-ids a,b,c (or all clips of the corpus); --first N keeps
 // the first N. Throws UsageError for an id the corpus lacks.
 std::vector<std::string> selectClips(const io::Corpus& corpus, const std::string& listFile,

@@ -2,12 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <sys/stat.h>
 
 #include "aam/corpus_aam.hpp"
 #include "aam/params_csv.hpp"
 #include "cli/args.hpp"
+#include "cli/clip_list.hpp"
 #include "cli/commands.hpp"
 #include "common/parallel.hpp"
 #include "common/progress.hpp"
@@ -18,32 +18,11 @@ namespace mp::cli {
 
 namespace {
 
-std::vector<std::string> splitIds(const std::string& text, char sep) {
-    std::vector<std::string> ids;
-    std::string id;
-    std::istringstream in(text);
-    while (std::getline(in, id, sep)) {
-        while (!id.empty() && (id.back() == '\r' || id.back() == ' ')) id.pop_back();
-        if (!id.empty() && id[0] != '#') ids.push_back(id);
-    }
-    return ids;
-}
-
-std::vector<std::string> readIdList(const std::string& path) {
-    const auto bytes = io::readFile(path);
-    auto ids = splitIds(std::string(bytes.begin(), bytes.end()), '\n');
-    if (ids.empty()) throw UsageError("clip list '" + path + "' holds no ids");
-    return ids;
-}
-
 // --clips a,b,c or --LISTOPT FILE, else every clip of the corpus.
 std::vector<std::string> chooseClips(const Args& args, const std::string& listOption, const io::Corpus& corpus) {
     if (args.has("clips") && args.has(listOption)) throw UsageError("give --clips or --" + listOption + ", not both");
-    if (args.has("clips")) return splitIds(args.get("clips"), ',');
-    if (args.has(listOption)) return readIdList(args.get(listOption));
-    std::vector<std::string> all;
-    for (const auto& c : corpus.clips) all.push_back(c.id);
-    return all;
+    return selectClips(corpus, args.has(listOption) ? args.get(listOption) : "", args.has("clips") ? args.get("clips") : "",
+                       0);
 }
 
 long fileSize(const std::string& path) {

@@ -1,25 +1,17 @@
 // `mouthpiece eval`: the paper's evaluation protocol -> results.json + report.html.
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "common/parallel.hpp"
+#include "common/text.hpp"
 #include "eval/protocol_runner.hpp"
 #include "eval/report.hpp"
 #include "io/atomic_file.hpp"
 
 namespace mp::cli {
 namespace {
-
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream in(s);
-    for (std::string item; std::getline(in, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
 
 std::string requireFile(const std::string& path, const std::string& what) {
     if (!std::filesystem::is_regular_file(path)) throw UsageError(what + " '" + path + "' does not exist");
@@ -82,7 +74,7 @@ int cmdEval(int argc, char** argv) {
     config.trainCount = size_t(args.getInt("train"));
     config.testCount = size_t(args.getInt("test"));
     config.seed = uint64_t(args.getInt("seed"));
-    config.methods = splitList(args.get("methods"));
+    config.methods = splitTrimmed(args.get("methods"), ',');
     gp::SgplvmConfig& g = config.sgplvm.sgplvm;
     g.maxIterations = int(args.getInt("sgplvm-iterations"));
     g.numInducing = int(args.getInt("inducing"));

@@ -1,15 +1,22 @@
 #include "io/corpus.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "common/text.hpp"
 
 namespace mp::io {
 
 namespace {
 
-// The one place the rules of a valid clip live; `fail` makes the exception
-// type fit the direction (bad input to save vs a bad file on load).
+// The rules of a valid corpus live here; the Error type fits the direction
+// (bad input to save vs a bad file on load).
+template <class Error>
+void checkCentring(const std::string& centring) {
+    if (centring != "none" && centring != "clip")
+        throw Error("corpus aam_centring must be 'none' or 'clip', not '" + centring + "'");
+}
+
 template <class Error>
 void checkClip(const CorpusClip& c) {
     auto fail = [&](const std::string& what) { throw Error("corpus clip '" + c.id + "': " + what); };
@@ -31,14 +38,6 @@ void checkClip(const CorpusClip& c) {
         if (c.usable[t] && !c.landmarks.row(t).allFinite())
             fail("frame " + std::to_string(t) + " is usable but its landmarks are not finite");
     }
-}
-
-std::vector<std::string> splitIds(const std::string& s) {
-    std::vector<std::string> ids;
-    if (s.empty()) return ids;
-    std::stringstream ss(s);
-    for (std::string id; std::getline(ss, id, ',');) ids.push_back(id);
-    return ids;
 }
 
 }  // namespace
@@ -68,8 +67,7 @@ Container corpusToContainer(const Corpus& corpus) {
     c.setMeta("video_width", std::to_string(corpus.videoWidth));
     c.setMeta("video_height", std::to_string(corpus.videoHeight));
     c.setMeta("mfcc_preset", corpus.mfccPreset);
-    if (corpus.aamCentring != "none" && corpus.aamCentring != "clip")
-        throw std::invalid_argument("corpus aam_centring must be 'none' or 'clip', not '" + corpus.aamCentring + "'");
+    checkCentring<std::invalid_argument>(corpus.aamCentring);
     c.setMeta("aam_centring", corpus.aamCentring);
     return c;
 }
@@ -82,10 +80,9 @@ Corpus corpusFromContainer(const Container& c) {
     corpus.videoHeight = static_cast<int>(c.metaNumber("video_height"));
     corpus.mfccPreset = c.meta("mfcc_preset");
     if (c.hasMeta("aam_centring")) corpus.aamCentring = c.meta("aam_centring");
-    if (corpus.aamCentring != "none" && corpus.aamCentring != "clip")
-        throw FormatError("corpus aam_centring '" + corpus.aamCentring + "' is neither 'none' nor 'clip'");
+    checkCentring<FormatError>(corpus.aamCentring);
     if (!(corpus.fps > 0)) throw FormatError("corpus fps must be positive");
-    for (const auto& id : splitIds(c.meta("clips"))) {
+    for (const auto& id : splitTrimmed(c.meta("clips"), ',')) {
         CorpusClip clip;
         clip.id = id;
         clip.source = c.hasMeta("source/" + id) ? c.meta("source/" + id) : std::string();

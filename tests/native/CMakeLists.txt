@@ -26,6 +26,7 @@ add_executable(mp_tests
   test_gp_sgplvm.cpp
   test_gp_alloc.cpp
   test_synth.cpp
+  test_text.cpp
 )
 target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)

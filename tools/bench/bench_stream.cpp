@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/text.hpp"
 #include "eval/baselines.hpp"
 #include "eval/metrics.hpp"
 #include "eval/protocol.hpp"
@@ -77,14 +78,12 @@ std::vector<std::string> readIds(const std::string& path) {
     return ids;
 }
 
-std::vector<std::string> splitIds(const std::string& csv) {
-    std::vector<std::string> ids;
-    for (size_t start = 0; start < csv.size();) {
-        const size_t end = std::min(csv.find(',', start), csv.size());
-        ids.push_back(csv.substr(start, end - start));
-        start = end + 1;
-    }
-    return ids;
+// Landmarks at the AAM's reference pose, a row per row of parameters.
+Eigen::MatrixXf landmarksOf(const synth::Model& model, const Eigen::MatrixXf& params) {
+    Eigen::MatrixXf lm(params.rows(), 2 * model.landmarkCount());
+    for (Eigen::Index t = 0; t < params.rows(); ++t)
+        lm.row(t) = model.aam.shapeFromParams(params.row(t).transpose()).transpose();
+    return lm;
 }
 
 double now() {
@@ -115,10 +114,8 @@ int main(int argc, char** argv) {
         Score mean;
         const Eigen::RowVectorXf meanParams = model.sgplvm.visualGp().offset.cast<float>();
         for (const auto& c : clips) {
-            Eigen::MatrixXf p = meanParams.replicate(c.truth->frames(), 1);
-            Eigen::MatrixXf lm(p.rows(), 2 * model.landmarkCount());
-            for (Eigen::Index t = 0; t < p.rows(); ++t) lm.row(t) = model.aam.shapeFromParams(p.row(t).transpose()).transpose();
-            mean.add(c, p, lm);
+            const Eigen::MatrixXf p = meanParams.replicate(c.truth->frames(), 1);
+            mean.add(c, p, landmarksOf(model, p));
         }
         const double meanRms = eval::rmsError(mean.params, mean.truthParams);
 
@@ -153,7 +150,7 @@ int main(int argc, char** argv) {
         if (trained == model.info.end()) {
             std::printf("(no ridge reference: the model does not list its training clips)\n");
         } else {
-            const auto trainIds = splitIds(trained->second);
+            const auto trainIds = splitTrimmed(trained->second, ',');
             auto scoreRidge = [&](const char* name, eval::RidgeRegression::Options options,
                                   const std::vector<Eigen::MatrixXd>& inputs, const std::vector<Eigen::MatrixXd>& visual,
                                   const std::function<Eigen::MatrixXd(const Clip&)>& inputOf) {
@@ -162,10 +159,7 @@ int main(int argc, char** argv) {
                 Score s;
                 for (const auto& c : clips) {
                     const Eigen::MatrixXf p = ridge.predict(inputOf(c)).cast<float>();
-                    Eigen::MatrixXf lm(p.rows(), 2 * model.landmarkCount());
-                    for (Eigen::Index t = 0; t < p.rows(); ++t)
-                        lm.row(t) = model.aam.shapeFromParams(p.row(t).transpose()).transpose();
-                    s.add(c, p, lm);
+                    s.add(c, p, landmarksOf(model, p));
                 }
                 print(name, s);
             };
