@@ -8,7 +8,9 @@
 // Truth: the corpus's AAM parameters and dlib landmarks.
 //
 // usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]
-//   CLIP_LIST defaults to models/splits/test.txt, ITERATIONS to 20.
+//   CLIP_LIST defaults to models/splits/test.txt ("all": every clip of CORPUS,
+//   e.g. the strangers of grid-multi), ITERATIONS to 20.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -100,7 +102,12 @@ int main(int argc, char** argv) {
     try {
         const synth::Model model = synth::Model::load(argv[1]);
         const io::Corpus corpus = io::loadCorpus(argv[2]);
-        const auto ids = readIds(argc > 3 ? argv[3] : "models/splits/test.txt");
+        const std::string list = argc > 3 ? argv[3] : "models/splits/test.txt";
+        std::vector<std::string> ids;
+        if (list == "all")
+            for (const auto& c : corpus.clips) ids.push_back(c.id);
+        else
+            ids = readIds(list);
         const int iterations = argc > 4 ? std::atoi(argv[4]) : 20;
         std::vector<Clip> clips;
         for (const auto& id : ids) {
@@ -147,10 +154,15 @@ int main(int argc, char** argv) {
         }
 
         const auto trained = model.info.find("training_clips");
-        if (trained == model.info.end()) {
-            std::printf("(no ridge reference: the model does not list its training clips)\n");
+        const auto trainIds = trained == model.info.end() ? std::vector<std::string>{}
+                                                          : splitTrimmed(trained->second, ',');
+        const bool trainingClipsHere = !trainIds.empty() && std::all_of(trainIds.begin(), trainIds.end(), [&](const auto& id) {
+            const io::CorpusClip* c = corpus.find(id);
+            return c && c->aam.rows() == c->frames();
+        });
+        if (!trainingClipsHere) {
+            std::printf("(no ridge or oracle reference: the model's training clips are not in this corpus)\n");
         } else {
-            const auto trainIds = splitTrimmed(trained->second, ',');
             auto scoreRidge = [&](const char* name, eval::RidgeRegression::Options options,
                                   const std::vector<Eigen::MatrixXd>& inputs, const std::vector<Eigen::MatrixXd>& visual,
                                   const std::function<Eigen::MatrixXd(const Clip&)>& inputOf) {
@@ -185,9 +197,7 @@ int main(int argc, char** argv) {
             };
             std::vector<Eigen::MatrixXd> mouths, mouthVisual;
             for (const auto& id : trainIds) {
-                const io::CorpusClip* clip = corpus.find(id);
-                if (!clip || clip->aam.rows() != clip->frames()) continue;
-                const auto seq = eval::evalSequenceOf(*clip, model.cmvn, model.aam);
+                const auto seq = eval::evalSequenceOf(*corpus.find(id), model.cmvn, model.aam);
                 std::vector<Eigen::Index> rows;
                 for (Eigen::Index t = 0; t < seq.visual.rows(); ++t)
                     if (seq.usable[size_t(t)]) rows.push_back(t);
