@@ -7,8 +7,8 @@
 // Attributes: model (URL of the .mpm; default the package's GRID model),
 // src (an audio file: the element shows player controls and the face speaks
 // it), microphone (shows a button that starts the microphone), lookahead
-// (frames, default 2). Methods: attachMicrophone(), attachMediaElement(el),
-// speak(audioBuffer), stop(); `face` is the TalkingFace behind it.
+// (frames, default 0: the back-constraint alone). Methods: attachMicrophone(),
+// attachMediaElement(el), speak(audioBuffer), stop(); `face` is the TalkingFace behind it.
 // Events: `frame` (detail = { time, index, params, landmarks, variance, level }),
 // `error` (detail = { message, kind }; the message is shown over the face
 // unless a listener calls preventDefault()),
