@@ -18,7 +18,9 @@ std::vector<Image> readVideoFrames(const std::string& path);
 struct CorpusTrainOptions {
     TrainingOptions aam;
     int textureFrames = 3000;   // frames whose texture enters the texture and combined PCA
-    int backgroundFrames = 100; // frames (one per clip, spread over the clips); the background is the one nearest their median
+    // Frames (one per clip, spread over the clips) the background is chosen
+    // from: the one nearest their per-pixel median.
+    int backgroundFrames = 100;
 };
 
 // Trains on the frames of `clipIds` whose landmarks come from a real detection

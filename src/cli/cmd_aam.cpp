@@ -21,8 +21,8 @@ namespace {
 // --clips a,b,c or --LISTOPT FILE, else every clip of the corpus.
 std::vector<std::string> chooseClips(const Args& args, const std::string& listOption, const io::Corpus& corpus) {
     if (args.has("clips") && args.has(listOption)) throw UsageError("give --clips or --" + listOption + ", not both");
-    return selectClips(corpus, args.has(listOption) ? args.get(listOption) : "", args.has("clips") ? args.get("clips") : "",
-                       0);
+    const std::string listFile = args.has(listOption) ? args.get(listOption) : "";
+    return selectClips(corpus, listFile, args.has("clips") ? args.get("clips") : "", 0);
 }
 
 long fileSize(const std::string& path) {

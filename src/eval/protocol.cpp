@@ -330,7 +330,8 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
             if (name == "sgplvm-b")
                 sgplvm.setVariant(name, synth::LatentInit::Hmm, config.refineIterations);
             else
-                sgplvm.setVariant(name, synth::LatentInit::BackConstraint, name == "sgplvm-bc" ? 0 : config.refineIterations);
+                sgplvm.setVariant(name, synth::LatentInit::BackConstraint,
+                                  name == "sgplvm-bc" ? 0 : config.refineIterations);
             keep(name, sgplvm, scoreMethod(sgplvm, test, reconstruct));
             continue;
         }

@@ -156,10 +156,11 @@ int main(int argc, char** argv) {
         const auto trained = model.info.find("training_clips");
         const auto trainIds = trained == model.info.end() ? std::vector<std::string>{}
                                                           : splitTrimmed(trained->second, ',');
-        const bool trainingClipsHere = !trainIds.empty() && std::all_of(trainIds.begin(), trainIds.end(), [&](const auto& id) {
-            const io::CorpusClip* c = corpus.find(id);
-            return c && c->aam.rows() == c->frames();
-        });
+        const bool trainingClipsHere =
+            !trainIds.empty() && std::all_of(trainIds.begin(), trainIds.end(), [&](const auto& id) {
+                const io::CorpusClip* c = corpus.find(id);
+                return c && c->aam.rows() == c->frames();
+            });
         if (!trainingClipsHere) {
             std::printf("(no ridge or oracle reference: the model's training clips are not in this corpus)\n");
         } else {
@@ -190,7 +191,8 @@ int main(int argc, char** argv) {
             // (aligned points 48-67) instead of audio; what a predictor that knew
             // the mouth exactly, and nothing else of the face, would reach.
             auto mouthOf = [](const eval::EvalSequence& seq) {
-                Eigen::MatrixXd m = seq.landmarks.middleCols(2 * eval::landmarks68::kMouthFirst, 2 * eval::landmarks68::kMouthPoints);
+                using namespace eval::landmarks68;
+                Eigen::MatrixXd m = seq.landmarks.middleCols(2 * kMouthFirst, 2 * kMouthPoints);
                 for (Eigen::Index t = 0; t < m.rows(); ++t)
                     if (!seq.usable[size_t(t)]) m.row(t).setZero();
                 return m;
