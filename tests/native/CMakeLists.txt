@@ -28,6 +28,8 @@ add_executable(mp_tests
   test_gp_sgplvm.cpp
   test_gp_alloc.cpp
   test_stats_gmm.cpp
+  malloc_counter.cpp
+  test_nn.cpp
   test_stats_hmm.cpp
   test_stats_significance.cpp
   test_synth.cpp

@@ -1,65 +1,20 @@
 // The per-frame synthesis calls of the SGPLVM inference model make no heap
 // allocation once the model is loaded: back-constraint, visual/audio
 // prediction, the test-time objective with its gradient and latent
-// refinement. Eigen allocates through malloc, so this test binary counts
-// malloc calls (glibc only) by forwarding them to glibc's own entry points.
+// refinement (allocations counted by malloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
-#include <functional>
+#include <cmath>
 
 #include "common/random.hpp"
 #include "gp/sgplvm.hpp"
 #include "gp/sgplvm_inference.hpp"
-
-#if defined(__GLIBC__)
-namespace {
-std::atomic<bool> gArmed{false};
-std::atomic<long> gMallocs{0};
-void count() {
-    if (gArmed.load(std::memory_order_relaxed)) gMallocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t n) {
-    count();
-    return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t s) {
-    count();
-    return __libc_calloc(n, s);
-}
-void* realloc(void* p, std::size_t n) {
-    count();
-    return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
-#endif
+#include "malloc_counter.hpp"
 
 using namespace mp::gp;
 
-namespace {
-#if defined(__GLIBC__)
-long mallocsDuring(const std::function<void()>& f) {
-    gMallocs = 0;
-    gArmed = true;
-    f();
-    gArmed = false;
-    return gMallocs;
-}
-#endif
-}  // namespace
-
 TEST(GpHotPath, PerFrameInferenceDoesNotAllocate) {
-#if !defined(__GLIBC__)
-    GTEST_SKIP() << "malloc counting needs glibc";
-#else
+    if (!mp::test::kCanCountMallocs) GTEST_SKIP() << "malloc counting needs glibc";
     mp::Rng rng(3);
     std::vector<Eigen::MatrixXf> audio, visual;
     for (int s = 0; s < 4; ++s) {
@@ -98,8 +53,7 @@ TEST(GpHotPath, PerFrameInferenceDoesNotAllocate) {
         sink += refiner.refine(Y, X, 3, &prev);
     };
     perFrame();  // warm-up
-    ASSERT_GT(mallocsDuring([] { Mat m(64, 64); m.setZero(); }), 0);  // the counter works
-    EXPECT_EQ(mallocsDuring(perFrame), 0);
+    ASSERT_GT(mp::test::mallocsDuring([] { Mat m(64, 64); m.setZero(); }), 0);  // the counter works
+    EXPECT_EQ(mp::test::mallocsDuring(perFrame), 0);
     EXPECT_TRUE(std::isfinite(sink));
-#endif
 }
