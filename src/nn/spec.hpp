@@ -27,6 +27,12 @@ struct Layer {
     static Layer relu();
     static Layer tanh();
     static Layer residual(std::vector<Layer> body);
+
+    bool operator==(const Layer& o) const {
+        return kind == o.kind && in == o.in && out == o.out && kernel == o.kernel && dilation == o.dilation &&
+               body == o.body;
+    }
+    bool operator!=(const Layer& o) const { return !(*this == o); }
 };
 
 // Bounds every spec must keep: they make a file's spec safe to allocate for
@@ -56,6 +62,9 @@ struct Spec {
     int history() const;        // past frames an output depends on: sum over convs of (k - 1) d
     int64_t multiplyAdds() const;    // per frame: sum over convs of k * in * out (bias, ReLU, residual adds not counted)
     int64_t parameterCount() const;  // weights and biases
+
+    bool operator==(const Spec& o) const { return inputs == o.inputs && future == o.future && layers == o.layers; }
+    bool operator!=(const Spec& o) const { return !(*this == o); }
 };
 
 // Causal dilated TCN: a 1x1 conv inputs -> channels; `blocks` residual blocks,
