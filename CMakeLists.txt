@@ -86,6 +86,7 @@ else()
   add_subdirectory(src/media)
   add_subdirectory(src/face)
   add_subdirectory(src/experiment)
+  add_subdirectory(src/learn)
   add_subdirectory(src/cli)
   add_subdirectory(tools/bench)
 

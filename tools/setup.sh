@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 APT_PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libkissfft-dev libstb-dev libgtest-dev libsndfile1-dev
-  libdlib-dev libdlib-data ffmpeg nlohmann-json3-dev libcli11-dev
+  libdlib-dev libdlib-data ffmpeg nlohmann-json3-dev libcli11-dev libtorch-dev
   emscripten chromium
 )
 

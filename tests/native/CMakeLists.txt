@@ -30,12 +30,14 @@ add_executable(mp_tests
   test_stats_gmm.cpp
   malloc_counter.cpp
   test_nn.cpp
+  test_learn.cpp
+  test_learn_grid.cpp
   test_stats_hmm.cpp
   test_stats_significance.cpp
   test_synth.cpp
   test_common.cpp
 )
-target_link_libraries(mp_tests PRIVATE mp_native GTest::gtest_main)
+target_link_libraries(mp_tests PRIVATE mp_learn GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
 # and the committed fixtures through MOUTHPIECE_FIXTURES.
 target_compile_definitions(mp_tests PRIVATE

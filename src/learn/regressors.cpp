@@ -1,0 +1,176 @@
+#include "learn/regressors.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "eval/model_selection.hpp"
+
+namespace mp::learn {
+
+void FrameRates::validate() const {
+    if (audioPerVideo < 1 || audioPerVideo > 64) throw std::invalid_argument("FrameRates: audioPerVideo must be in [1, 64]");
+    if (!(audioCentre >= 0 && audioCentre < 64)) throw std::invalid_argument("FrameRates: audioCentre must be in [0, 64)");
+}
+
+double FrameRates::videoPosition(long n) const { return (double(n) + audioCentre) / audioPerVideo - 0.5; }
+
+long FrameRates::nearestAudioFrame(long t) const {
+    return std::max(0L, std::lround((double(t) + 0.5) * audioPerVideo - audioCentre));
+}
+
+long FrameRates::videoFrames(long audioFrames) const {
+    long t = 0;
+    while (nearestAudioFrame(t) < audioFrames) ++t;
+    return t;
+}
+
+Eigen::MatrixXd visualAtAudioFrames(const Eigen::MatrixXd& visual, long audioFrames, const FrameRates& rates) {
+    if (visual.rows() == 0) throw std::invalid_argument("visualAtAudioFrames: no video frames");
+    const double last = double(visual.rows() - 1);
+    Eigen::MatrixXd out(audioFrames, visual.cols());
+    for (long n = 0; n < audioFrames; ++n) {
+        const double v = std::clamp(rates.videoPosition(n), 0.0, last);
+        const Eigen::Index i = Eigen::Index(std::floor(v));
+        const double w = v - double(i);
+        out.row(n) = w == 0 ? visual.row(i) : Eigen::RowVectorXd((1 - w) * visual.row(i) + w * visual.row(i + 1));
+        if (!out.row(n).allFinite()) out.row(n).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return out;
+}
+
+void NeuralRegressor::Options::validate() const {
+    rates.validate();
+    const std::string who = architecture == Architecture::Mlp ? "mlp: " : "tcn: ";
+    if (past < 0) throw std::invalid_argument(who + "past must be >= 0");
+    if (future < 0 || future > 2 * rates.audioPerVideo)
+        throw std::invalid_argument(who + "future must be in [0, 2 video frames] = [0, " +
+                                    std::to_string(2 * rates.audioPerVideo) + "] audio frames");
+    if (!(validationFraction >= 0 && validationFraction < 1))
+        throw std::invalid_argument(who + "validationFraction must be in [0, 1)");
+    training.validate();
+}
+
+NeuralRegressor::NeuralRegressor(Options options) : options_(std::move(options)) { options_.validate(); }
+
+nn::Spec NeuralRegressor::spec(int audioWidth, int visualWidth) const {
+    const Options& o = options_;
+    if (o.architecture == Architecture::Mlp) return nn::mlpSpec(audioWidth, o.past, o.future, o.hidden, visualWidth);
+    return nn::tcnSpec(audioWidth, o.channels, o.blocks, visualWidth, o.kernel, o.future);
+}
+
+namespace {
+
+nn::Frames toFrames(const Eigen::MatrixXd& m) { return m.cast<float>(); }
+
+void requirePairs(const std::string& method, const FrameRates& rates, const std::vector<Eigen::MatrixXd>& audio,
+                  const std::vector<Eigen::MatrixXd>& visual) {
+    if (rates.audioPerVideo == 1) return eval::requireTrainingPairs(method, audio, visual);
+    const std::string where = method + " train: ";
+    if (audio.empty() || audio.size() != visual.size())
+        throw std::invalid_argument(where + "needs as many (> 0) audio as visual sequences");
+    for (size_t i = 0; i < audio.size(); ++i) {
+        const long want = rates.videoFrames(long(audio[i].rows()));
+        if (std::abs(long(visual[i].rows()) - want) > 1 || visual[i].rows() == 0)
+            throw std::invalid_argument(where + "sequence " + std::to_string(i) + " has " +
+                                        std::to_string(audio[i].rows()) + " audio frames, so " +
+                                        std::to_string(want) + " video frames, but " +
+                                        std::to_string(visual[i].rows()) + " visual rows");
+        if (audio[i].cols() != audio[0].cols() || visual[i].cols() != visual[0].cols())
+            throw std::invalid_argument(where + "sequence " + std::to_string(i) + " differs in feature width");
+        if (!audio[i].allFinite()) throw std::invalid_argument(where + "sequence " + std::to_string(i) +
+                                                               " has NaN or infinite audio");
+    }
+}
+
+}  // namespace
+
+void NeuralRegressor::train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) {
+    requirePairs(name(), options_.rates, audio, visual);
+    audioScale_ = eval::Standardiser(audio);
+    // Visual statistics over the finite rows.
+    const Eigen::Index P = visual[0].cols();
+    Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(P), sq = Eigen::RowVectorXd::Zero(P);
+    double n = 0;
+    for (const auto& v : visual)
+        for (Eigen::Index t = 0; t < v.rows(); ++t)
+            if (v.row(t).allFinite()) sum += v.row(t), sq += v.row(t).cwiseAbs2(), n += 1;
+    if (n < 2) throw std::invalid_argument(name() + " train: fewer than 2 frames with finite visual parameters");
+    visualMean_ = sum / n;
+    visualScale_ = (sq / n - visualMean_.cwiseAbs2()).cwiseMax(0).cwiseSqrt();
+    for (Eigen::Index k = 0; k < P; ++k)
+        if (!(visualScale_[k] > 0)) visualScale_[k] = 1;
+
+    std::vector<Sample> samples;
+    for (size_t i = 0; i < audio.size(); ++i) {
+        Sample s;
+        s.inputs = toFrames(audioScale_.apply(audio[i]));
+        const Eigen::MatrixXd z = visualAtAudioFrames(visual[i], audio[i].rows(), options_.rates);
+        Eigen::MatrixXd scaled = (z.rowwise() - visualMean_).array().rowwise() / visualScale_.array();
+        s.mask.resize(size_t(z.rows()));
+        for (Eigen::Index t = 0; t < z.rows(); ++t) {
+            s.mask[size_t(t)] = z.row(t).allFinite();
+            if (!s.mask[size_t(t)]) scaled.row(t).setZero();
+        }
+        s.targets = toFrames(scaled);
+        samples.push_back(std::move(s));
+    }
+    auto fit = std::make_shared<std::vector<Sample>>();
+    std::vector<Sample> held;
+    if (options_.validationFraction > 0 && samples.size() >= 2) {
+        const eval::ValidationSplit split =
+            eval::splitForValidation(samples.size(), options_.validationFraction, options_.seed);
+        for (size_t i : split.fit) fit->push_back(samples[i]);
+        for (size_t i : split.validation) held.push_back(samples[i]);
+    } else {
+        *fit = std::move(samples);
+    }
+    Encoder encoder(spec(int(audio[0].cols()), int(P)), options_.encoder);
+    result_ = learn::train(encoder, fit->size(), fixedSamples(fit), options_.training, held, options_.onEpoch);
+    network_ = result_.network;
+    trained_ = true;
+}
+
+Eigen::MatrixXd NeuralRegressor::predict(const Eigen::MatrixXd& audio) const {
+    eval::requirePredictInput(name(), trained_, network_.inputs(), audio);
+    const nn::Frames out = network_.forward(toFrames(audioScale_.apply(audio)));
+    const long V = options_.rates.videoFrames(long(audio.rows()));
+    Eigen::MatrixXd z(V, out.cols());
+    for (long t = 0; t < V; ++t) z.row(t) = out.row(options_.rates.nearestAudioFrame(t)).cast<double>();
+    return (z.array().rowwise() * visualScale_.array()).rowwise() + visualMean_.array();
+}
+
+NeuralRegressor::Options mlpOptions(const FrameRates& rates, uint64_t seed) {
+    NeuralRegressor::Options o;
+    o.architecture = NeuralRegressor::Architecture::Mlp;
+    o.rates = rates;
+    o.past = 3 * rates.audioPerVideo;
+    o.future = 2 * rates.audioPerVideo;
+    o.encoder.dropout = 0.2;
+    o.encoder.weightDecay = 1e-2;
+    o.encoder.seed = seed;
+    o.training.epochs = 100;
+    o.training.batchSize = 8;
+    o.training.learningRate = 1e-3;
+    o.training.seed = seed;
+    o.seed = seed;
+    return o;
+}
+
+NeuralRegressor::Options tcnOptions(const FrameRates& rates, uint64_t seed) {
+    NeuralRegressor::Options o;
+    o.architecture = NeuralRegressor::Architecture::Tcn;
+    o.rates = rates;
+    o.future = 2 * rates.audioPerVideo;
+    o.encoder.dropout = 0.1;
+    o.encoder.weightDecay = 1e-2;
+    o.encoder.seed = seed;
+    o.training.epochs = 100;
+    o.training.batchSize = 8;
+    o.training.learningRate = 2e-3;
+    o.training.seed = seed;
+    o.seed = seed;
+    return o;
+}
+
+}  // namespace mp::learn

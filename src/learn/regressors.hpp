@@ -1,0 +1,89 @@
+#pragma once
+// Two neural baselines of the evaluation (eval::AudioToVisual), trained with
+// learn::train on standardised visual targets with early stopping on a
+// validation part of the training sequences; they predict with the portable
+// nn::Network, as the browser would.
+//   mlp  window of past and future audio frames -> 2 x 256 ReLU -> visual
+//   tcn  causal dilated TCN (5 residual blocks of 64 channels, kernel 3)
+// Future context is at most 2 video frames (80 ms at 25 fps).
+//
+// Audio may come at r frames per video frame (r = 1: aligned 25 Hz features;
+// r = 4: a 10 ms hop). Audio frame n is centred at (n + audioCentre) hops
+// from the start; video frame t at (t + 0.5) r hops. Training targets of
+// audio frame n are the visual parameters linearly interpolated at its
+// centre, (n + audioCentre) / r - 0.5 in video frames (clamped to the clip);
+// the prediction for video frame t is the output at the audio frame nearest
+// its centre, round((t + 0.5) r - audioCentre). For r = 1, audioCentre = 0.5
+// these are frame t itself; for r = 4 with 25 ms windows (audioCentre 1.25)
+// it is audio frame 4t + 1, centred 2.5 ms after video frame t's centre.
+#include <string>
+
+#include "eval/audio_to_visual.hpp"
+#include "eval/features.hpp"
+#include "learn/trainer.hpp"
+
+namespace mp::learn {
+
+struct FrameRates {
+    int audioPerVideo = 1;     // r
+    double audioCentre = 0.5;  // centre of audio frame 0, in audio hops
+
+    void validate() const;                        // std::invalid_argument
+    double videoPosition(long audioFrame) const;  // in video frames (t at video frame t's centre)
+    long nearestAudioFrame(long videoFrame) const;
+    // Video frames whose nearest audio frame is among `audioFrames`.
+    long videoFrames(long audioFrames) const;
+};
+
+// Rows of `visual` (video frames) at audio frame n's centre, linearly
+// interpolated; a row is NaN where an interpolated neighbour is not finite.
+Eigen::MatrixXd visualAtAudioFrames(const Eigen::MatrixXd& visual, long audioFrames, const FrameRates& rates);
+
+class NeuralRegressor : public eval::AudioToVisual {
+public:
+    enum class Architecture { Mlp, Tcn };
+    struct Options {
+        Architecture architecture = Architecture::Tcn;
+        FrameRates rates;
+        int past = 3;    // audio frames of the MLP's window before the frame
+        int future = 2;  // audio frames of look-ahead (at most 2 video frames)
+        std::vector<int> hidden = {256, 256};       // MLP
+        int channels = 64, blocks = 5, kernel = 3;  // TCN
+        EncoderOptions encoder;  // dropout, weight decay, seed, threads
+        TrainOptions training;
+        double validationFraction = 0.2;  // of the training sequences, for early stopping
+        uint64_t seed = 1;                // the validation split
+        EpochCallback onEpoch;
+
+        void validate() const;  // std::invalid_argument naming the field
+    };
+
+    explicit NeuralRegressor(Options options);
+    // audio[i] is [T_i, A] at r frames per video frame, visual[i] [V_i, P];
+    // V_i must be rates.videoFrames(T_i) (within one frame for r > 1).
+    // Frames with non-finite visual parameters are not scored.
+    void train(const std::vector<Eigen::MatrixXd>& audio, const std::vector<Eigen::MatrixXd>& visual) override;
+    // [T, A] -> [rates.videoFrames(T), P].
+    Eigen::MatrixXd predict(const Eigen::MatrixXd& audio) const override;
+    std::string name() const override { return options_.architecture == Architecture::Mlp ? "mlp" : "tcn"; }
+
+    const Options& options() const { return options_; }
+    const nn::Network& network() const { return network_; }  // on standardised audio and visual
+    const TrainResult& training() const { return result_; }
+
+private:
+    nn::Spec spec(int audioWidth, int visualWidth) const;
+
+    Options options_;
+    eval::Standardiser audioScale_;
+    Eigen::RowVectorXd visualMean_, visualScale_;
+    nn::Network network_;
+    TrainResult result_;
+    bool trained_ = false;
+};
+
+// The baselines' settings (chosen on GRID s1 training clips, see regressors.cpp).
+NeuralRegressor::Options mlpOptions(const FrameRates& rates = {}, uint64_t seed = 1);
+NeuralRegressor::Options tcnOptions(const FrameRates& rates = {}, uint64_t seed = 1);
+
+}  // namespace mp::learn

@@ -1,0 +1,30 @@
+#pragma once
+// What a caller with torch code of its own (e.g. a loss through the GP's
+// predictive mean) can add to learn::train. Including this header brings in
+// libtorch: keep it to the few translation units that need it.
+#include <torch/types.h>
+
+#include <functional>
+#include <vector>
+
+namespace mp::learn {
+
+// One step's batch, aligned frame by frame: position m of row b is frame
+// m + firstFrame[b] of sequence sequences[b] (positions outside a sequence,
+// and frames the crop or the sample's mask leave out, have mask 0).
+struct Batch {
+    torch::Tensor predictions;  // [B, L, outputs], requires grad
+    torch::Tensor targets;      // [B, L, K] float32
+    torch::Tensor mask;         // [B, L] float32, 1 = scored
+    std::vector<size_t> sequences;
+    std::vector<long> firstFrame;
+    int epoch = 0;
+    bool validation = false;  // true while scoring the validation sequences
+};
+
+struct TorchHooks {
+    // A scalar added to targetWeight * MSE before back-propagation.
+    std::function<torch::Tensor(const Batch&)> extraLoss;
+};
+
+}  // namespace mp::learn
