@@ -140,14 +140,19 @@ Eigen::MatrixXd NeuralRegressor::predict(const Eigen::MatrixXd& audio) const {
     return (z.array().rowwise() * visualScale_.array()).rowwise() + visualMean_.array();
 }
 
+// Settings chosen on GRID s1 training clips only (50 fitting, 30 scoring, three
+// disjoint draws from splits/train.txt): dropout 0.1-0.5, weight decay 0-20,
+// learning rate, width, depth, past context, batch size and epochs. Dropout
+// and AdamW's decay mattered most; with them the TCN's lowest validation loss
+// comes late (epoch 60-80 of 100), so 100 epochs with early stopping suffice.
 NeuralRegressor::Options mlpOptions(const FrameRates& rates, uint64_t seed) {
     NeuralRegressor::Options o;
     o.architecture = NeuralRegressor::Architecture::Mlp;
     o.rates = rates;
     o.past = 3 * rates.audioPerVideo;
     o.future = 2 * rates.audioPerVideo;
-    o.encoder.dropout = 0.2;
-    o.encoder.weightDecay = 1e-2;
+    o.encoder.dropout = 0.4;
+    o.encoder.weightDecay = 1;
     o.encoder.seed = seed;
     o.training.epochs = 100;
     o.training.batchSize = 8;
@@ -162,8 +167,8 @@ NeuralRegressor::Options tcnOptions(const FrameRates& rates, uint64_t seed) {
     o.architecture = NeuralRegressor::Architecture::Tcn;
     o.rates = rates;
     o.future = 2 * rates.audioPerVideo;
-    o.encoder.dropout = 0.1;
-    o.encoder.weightDecay = 1e-2;
+    o.encoder.dropout = 0.3;
+    o.encoder.weightDecay = 5;
     o.encoder.seed = seed;
     o.training.epochs = 100;
     o.training.batchSize = 8;

@@ -14,8 +14,12 @@ TorchNetImpl::TorchNetImpl(const nn::Spec& spec, double dropout) : spec_(spec), 
         for (const nn::Layer& l : layers) {
             if (l.kind == nn::LayerKind::Conv) {
                 const std::string name = "conv" + std::to_string(convs_.size());
+                // A 1x1 conv's dilation changes nothing but which kernel torch runs: dilated
+                // convs go to oneDNN, undilated 1x1 ones to BLAS, which on Debian is
+                // the netlib reference unless OpenBLAS is installed (5x slower here).
+                const int dilation = l.kernel == 1 ? 2 : l.dilation;
                 convs_.push_back(register_module(
-                    name, torch::nn::Conv1d(torch::nn::Conv1dOptions(l.in, l.out, l.kernel).dilation(l.dilation))));
+                    name, torch::nn::Conv1d(torch::nn::Conv1dOptions(l.in, l.out, l.kernel).dilation(dilation))));
             }
             add(l.body);
         }
