@@ -17,6 +17,37 @@ Sampler fixedSamples(std::shared_ptr<const std::vector<Sample>> samples) {
     return [samples](int, size_t i) { return samples->at(i); };
 }
 
+std::shared_ptr<const TorchHooks> outputLossHooks(OutputLoss loss) {
+    if (!loss) throw std::invalid_argument("outputLossHooks: no loss");
+    auto hooks = std::make_shared<TorchHooks>();
+    hooks->extraLoss = [loss = std::move(loss)](const Batch& b) {
+        OutputBatch view;
+        const torch::Tensor mask = b.mask.to(torch::kUInt8).contiguous();
+        for (int64_t i = 0; i < b.predictions.size(0); ++i) {
+            view.predictions.push_back(toFrames(b.predictions[i]));
+            const uint8_t* m = mask[i].data_ptr<uint8_t>();
+            view.mask.emplace_back(m, m + mask.size(1));
+        }
+        view.sequences = b.sequences;
+        view.firstFrame = b.firstFrame;
+        view.epoch = b.epoch;
+        view.validation = b.validation;
+        std::vector<nn::Frames> grad(view.predictions.size());
+        const double value = loss(view, grad);
+        torch::Tensor g = torch::zeros_like(b.predictions);
+        for (size_t i = 0; i < grad.size(); ++i) {
+            if (grad[i].rows() != view.predictions[i].rows() || grad[i].cols() != view.predictions[i].cols())
+                throw std::invalid_argument("output loss: dPredictions " + std::to_string(i) +
+                                            " does not have its prediction's shape");
+            g[int64_t(i)].copy_(toTensor(grad[i]));
+        }
+        // Value `value`, gradient g wrt the predictions.
+        const torch::Tensor linear = (b.predictions * g).sum();
+        return linear - linear.detach() + value;
+    };
+    return hooks;
+}
+
 void TrainOptions::validate() const {
     auto require = [](bool ok, const char* what) {
         if (!ok) throw std::invalid_argument(std::string("TrainOptions: ") + what);
@@ -107,7 +138,7 @@ BatchTensors makeBatch(const std::vector<const Sample*>& samples, const nn::Spec
             if (!x.mask.empty() && !x.mask[size_t(n)]) continue;
             const int64_t m = i * W + n - first;
             mask[size_t(m)] = 1;
-            std::copy_n(x.targets.row(n).data(), K, &targets[size_t(m * K)]);
+            std::copy_n(x.targets.row(n).data(), K, targets.data() + m * K);
             b.scored += 1;
         }
         b.firstFrame.push_back(first);

@@ -32,7 +32,25 @@ enum class Schedule {
     Cosine,    // cosine from lr down to lr/1e4
 };
 
-struct TorchHooks;  // learn/torch_hooks.hpp: losses on the output tensor
+struct TorchHooks;  // learn/torch_hooks.hpp: losses on the output tensor, in torch
+
+// A step's batch for a loss computed without torch: row b holds positions
+// m = 0 .. L-1, frame m + firstFrame[b] of training sequence sequences[b];
+// mask[b][m] is 1 where that frame is scored (inside the sequence, the crop
+// and the sample's mask).
+struct OutputBatch {
+    std::vector<nn::Frames> predictions;  // L x outputs per row
+    std::vector<std::vector<uint8_t>> mask;
+    std::vector<size_t> sequences;
+    std::vector<long> firstFrame;
+    int epoch = 0;
+    bool validation = false;
+};
+// Returns the loss and writes dLoss/dPredictions (the predictions' shapes).
+using OutputLoss = std::function<double(const OutputBatch& batch, std::vector<nn::Frames>& dPredictions)>;
+// The hooks that add such a loss (e.g. through the GP's predictive mean in
+// Eigen) to the training objective.
+std::shared_ptr<const TorchHooks> outputLossHooks(OutputLoss loss);
 
 struct TrainOptions {
     int epochs = 100;

@@ -5,6 +5,7 @@
 // target, masked and cropped data), and seeded runs repeat exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -248,6 +249,43 @@ TEST(LearnTrain, TcnLearnsANonlinearTargetWithCropsAndAMask) {
     EXPECT_LT(mse, 0.15 * var);
 }
 
+TEST(LearnTrain, AnOutputLossComputedOutsideTorchTrainsTheNetwork) {
+    // The MSE to a causal filter's output, given only through the output-loss
+    // hook (as the GP-LVM's objective would be): the samples carry no targets.
+    const std::vector<float> h = {0.6f, 0.3f};
+    auto data = filterData(8, 50, h, 900);
+    std::vector<Frames> truth;
+    for (auto& s : *data) truth.push_back(s.targets), s.targets = Frames(50, 0);
+    int calls = 0;
+    bool framesInRange = true;
+    TrainOptions o = quick(60, 0.05);
+    o.targetWeight = 0;
+    o.cropFrames = 20;
+    o.hooks = mp::learn::outputLossHooks([&](const mp::learn::OutputBatch& b, std::vector<Frames>& d) {
+        ++calls;
+        double loss = 0, n = 0;
+        for (size_t i = 0; i < b.predictions.size(); ++i) {
+            d[i] = Frames::Zero(b.predictions[i].rows(), 1);
+            for (Eigen::Index m = 0; m < b.predictions[i].rows(); ++m) {
+                if (!b.mask[i][size_t(m)]) continue;
+                const long frame = m + b.firstFrame[i];
+                framesInRange = framesInRange && frame >= 0 && frame < 50;
+                const float e = b.predictions[i](m, 0) - truth[b.sequences[i]](std::clamp(frame, 0L, 49L), 0);
+                loss += double(e) * e, d[i](m, 0) = 2 * e, n += 1;
+            }
+        }
+        for (auto& g : d) g /= float(n);
+        return loss / n;
+    });
+    Encoder enc(single(1, Layer::conv(1, 1, 2)));
+    const auto r = mp::learn::train(enc, data->size(), mp::learn::fixedSamples(data), o);
+    EXPECT_EQ(calls, 60 * 2);
+    EXPECT_TRUE(framesInRange);
+    EXPECT_NEAR(r.network.conv(0).weights(0, 1), h[0], 0.01);
+    EXPECT_NEAR(r.network.conv(0).weights(0, 0), h[1], 0.01);
+    EXPECT_LT(r.history.back().trainLoss, 1e-4);  // the hook's value is the reported loss
+}
+
 TEST(LearnTrain, SeededRunsRepeatExactly) {
     auto data = filterData(10, 60, {1.f, 0.5f}, 400);
     auto run = [&] {
@@ -301,6 +339,7 @@ TEST(LearnTrain, KeepsTheBestValidationEpochAndReportsProgress) {
     for (int e = 1; e < 30; ++e)
         if (r.history[size_t(e)].validationLoss < r.history[size_t(best)].validationLoss) best = e;
     EXPECT_EQ(r.bestEpoch, best);
+    EXPECT_LT(best, 29);  // so the weights kept are not simply the last epoch's
     EXPECT_EQ(r.bestValidationLoss, r.history[size_t(best)].validationLoss);
     // The kept weights are that epoch's: their validation MSE is its loss.
     double se = 0, n = 0;
