@@ -1,7 +1,8 @@
 #pragma once
 // What a caller with torch code of its own (e.g. a loss through the GP's
-// predictive mean) can add to learn::train. Including this header brings in
-// libtorch: keep it to the few translation units that need it.
+// predictive mean written in torch) can add to learn::train; a loss computed
+// in Eigen goes through outputLossHooks (trainer.hpp) instead. Including this
+// header brings in libtorch: keep it to the few translation units that need it.
 #include <torch/types.h>
 
 #include <functional>
@@ -10,10 +11,11 @@
 namespace mp::learn {
 
 // One step's batch, aligned frame by frame: position m of row b is frame
-// m + firstFrame[b] of sequence sequences[b] (positions outside a sequence,
-// and frames the crop or the sample's mask leave out, have mask 0).
+// m + firstFrame[b] of sequence sequences[b] (an index into the validation
+// sequences when `validation`); positions outside a sequence, and frames the
+// crop or the sample's mask leave out, have mask 0.
 struct Batch {
-    torch::Tensor predictions;  // [B, L, outputs], requires grad
+    torch::Tensor predictions;  // [B, L, outputs], requires grad (except while validating)
     torch::Tensor targets;      // [B, L, K] float32
     torch::Tensor mask;         // [B, L] float32, 1 = scored
     std::vector<size_t> sequences;

@@ -224,9 +224,11 @@ TrainResult train(Encoder& encoder, size_t sequences, const Sampler& sample, con
             lr = scheduledRate(o, double(step++) / double(std::max(1L, totalSteps - 1)));
             im.setLearningRate(lr);
             const BatchLoss bl = batchLoss(im.net, bt, idx, o, epoch, false);
-            im.optimizer->zero_grad();
-            bl.loss.backward();
-            im.optimizer->step();
+            if (bl.loss.requires_grad()) {  // not when no frame of the batch is scored
+                im.optimizer->zero_grad();
+                bl.loss.backward();
+                im.optimizer->step();
+            }
             lossSum += bl.loss.item<double>() * bl.scored;
             scoredSum += bl.scored;
             frames += bt.frames;

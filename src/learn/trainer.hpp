@@ -35,7 +35,8 @@ enum class Schedule {
 struct TorchHooks;  // learn/torch_hooks.hpp: losses on the output tensor, in torch
 
 // A step's batch for a loss computed without torch: row b holds positions
-// m = 0 .. L-1, frame m + firstFrame[b] of training sequence sequences[b];
+// m = 0 .. L-1, frame m + firstFrame[b] of training sequence sequences[b]
+// (of the validation sequences when `validation`);
 // mask[b][m] is 1 where that frame is scored (inside the sequence, the crop
 // and the sample's mask).
 struct OutputBatch {

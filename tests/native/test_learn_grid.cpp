@@ -13,6 +13,7 @@
 #include "eval/evaluate.hpp"
 #include "face/corpus_aam.hpp"
 #include "face/corpus_builder.hpp"
+#include "host/parallel.hpp"
 #include "learn/regressors.hpp"
 #include "synth/front_end.hpp"
 #include "synth/model.hpp"
@@ -49,12 +50,13 @@ const Fixture& fixture() {
         mp::face::CorpusBuildReport report;
         f.corpus = mp::face::buildCorpus(videos, options, report);
         f.aam = mp::synth::Model::load(std::string(MP_SOURCE_DIR) + "/models/grid-s1.mpm").aam;
-        for (auto& clip : f.corpus.clips) {
+        mp::parallelFor(f.corpus.clips.size(), [&](size_t i) {
+            auto& clip = f.corpus.clips[i];
             clip.aam = mp::face::clipParams(f.aam, clip, mp::face::readVideoFrames(clip.source),
                                             mp::face::ParamSource::Projection, nullptr);
             mp::face::flagImplausibleFrames(f.aam, clip, 8);
             mp::face::centreOnClipMean(clip);
-        }
+        });
         return f;
     }();
     return f;
@@ -103,6 +105,6 @@ TEST(LearnGrid, NeuralBaselinesBeatRidgeOnMouthOpening) {
                     net.name().c_str(), s.rmsAam, s.lmdPx, s.mouthCorr, s.rmsDelta, net.training().bestEpoch,
                     net.training().history.size(), net.training().seconds);
         EXPECT_GT(s.mouthCorr, r.mouthCorr) << net.name();
-        EXPECT_LT(s.rmsAam, 1.05 * r.rmsAam) << net.name();
+        EXPECT_LT(s.rmsAam, r.rmsAam) << net.name();
     }
 }
