@@ -44,25 +44,22 @@ Frames Network::forward(const Eigen::Ref<const Frames>& x) const {
     h.topRows(x.rows()) = x;
     h.bottomRows(F) = x.bottomRows(1).replicate(F, 1);
     std::vector<Frames> saved(static_cast<size_t>(slots_));
-    Frames taps, y;
+    Frames y;
     for (const Step& s : steps_) {
         switch (s.op) {
             case Step::Op::Conv: {
+                // One product per tap, accumulated: tap j of output frame n reads
+                // frame n - back, so frames before the first (zeros) add nothing.
                 const Layer& l = convLayers_[size_t(s.index)];
                 const ConvWeights& w = convs_[size_t(s.index)];
-                if (l.kernel == 1) {
-                    y.noalias() = h * w.weights.transpose();
-                } else {
-                    // im2col: row n holds the kernel's taps of frame n, oldest first,
-                    // zeros before the first frame (the left padding).
-                    taps = Frames::Zero(T, Eigen::Index(l.kernel) * l.in);
-                    for (int j = 0; j < l.kernel; ++j) {
-                        const Eigen::Index back = Eigen::Index(l.kernel - 1 - j) * l.dilation;
-                        if (back < T) taps.block(back, j * l.in, T - back, l.in) = h.topRows(T - back);
-                    }
-                    y.noalias() = taps * w.weights.transpose();
+                y.resize(T, l.out);
+                y.rowwise() = w.bias.transpose();
+                for (int j = 0; j < l.kernel; ++j) {
+                    const Eigen::Index back = Eigen::Index(l.kernel - 1 - j) * l.dilation;
+                    if (back < T)
+                        y.bottomRows(T - back).noalias() +=
+                            h.topRows(T - back) * w.weights.middleCols(Eigen::Index(j) * l.in, l.in).transpose();
                 }
-                y.rowwise() += w.bias.transpose();
                 h.swap(y);
                 break;
             }

@@ -7,9 +7,9 @@
 // Output frame n comes out once input frame n + future has been pushed;
 // flush() ends the stream, repeating the last frame as Network::forward does.
 // The outputs equal Network::forward's to rounding (within about 1e-6
-// relative), not bit for bit: forward computes all frames of a conv as one
-// matrix-matrix product and this a matrix-vector product per frame, and
-// Eigen's two kernels sum the same terms in different orders.
+// relative), not bit for bit: forward computes all frames of a conv with
+// matrix-matrix products (one per tap) and this with one matrix-vector
+// product per frame, and the two sum the same terms in different orders.
 #include <vector>
 
 #include "nn/network.hpp"

@@ -10,5 +10,6 @@ mp_bench(bench_gp_eval mp_core)
 mp_bench(bench_stream mp_native)
 # Portable (mp_core only): tools/bench/wasm builds the same source as WebAssembly.
 mp_bench(bench_synth_stages mp_core)
+mp_bench(bench_nn mp_core)
 # Native, links libtorch (src/learn).
 mp_bench(bench_learn mp_learn)

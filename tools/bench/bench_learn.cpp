@@ -1,16 +1,15 @@
-// Speed of the encoder: training frames per second with libtorch (forward,
-// backward and AdamW step; 1 and 2 threads) and the portable nn forward per
-// frame, offline and streaming, for the TCN and MLP sizes the encoder uses.
+// Training speed of the encoder with libtorch: input frames per second
+// through forward, backward and the AdamW step, on 1 and 2 threads, for the
+// TCN and MLP sizes the encoder uses (bench_nn times the forward alone).
 // Random data of the real shapes: 40 log-mel channels at 100 Hz, 3 s
 // sequences, batches of 8. Usage: bench_learn [EPOCHS]
-#include <chrono>
+// On a machine busy with other work, run it with OMP_WAIT_POLICY=PASSIVE:
+// OpenMP's spinning threads otherwise make 2 threads several times slower.
 #include <cstdio>
 #include <cstdlib>
 #include <random>
-#include <string>
 
 #include "learn/trainer.hpp"
-#include "nn/streaming.hpp"
 
 namespace {
 
@@ -22,8 +21,6 @@ Frames noise(Eigen::Index T, Eigen::Index D, std::mt19937_64& rng) {
     for (Eigen::Index k = 0; k < x.size(); ++k) x.data()[k] = n(rng);
     return x;
 }
-
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 }  // namespace
 
@@ -40,8 +37,7 @@ int main(int argc, char** argv) {
     const Case cases[] = {{"tcn C=64 B=5 F=4", mp::nn::tcnSpec(D, 64, 5, O, 3, 4)},
                           {"tcn C=128 B=5 F=4", mp::nn::tcnSpec(D, 128, 5, O, 3, 4)},
                           {"mlp 2x256 P=12 F=8", mp::nn::mlpSpec(D, 12, 8, {256, 256}, O)}};
-    std::printf("%-20s %10s %9s | %-24s %-24s\n", "network", "MACs/frame", "params", "train frames/s (1, 2 thr)",
-                "nn us/frame (offline, stream)");
+    std::printf("%-20s %10s %16s %16s\n", "network", "params", "frames/s 1 thr", "frames/s 2 thr");
     for (const Case& c : cases) {
         double fps[2];
         for (int threads : {1, 2}) {
@@ -54,24 +50,7 @@ int main(int argc, char** argv) {
             for (const auto& e : r.history) frames += e.frames;
             fps[threads - 1] = double(frames) / r.seconds;
         }
-        mp::nn::Network net(c.spec);
-        const Frames x = noise(T, D, rng);
-        double t0 = now();
-        int reps = 0;
-        while (now() - t0 < 1.0 || reps < 3) net.forward(x), ++reps;
-        const double offline = (now() - t0) / reps / T * 1e6;
-        mp::nn::StreamingNetwork s(net);
-        Eigen::VectorXf out(O);
-        t0 = now();
-        long frames = 0;
-        while (now() - t0 < 1.0) {
-            for (Eigen::Index n = 0; n < T; ++n) s.push(x.row(n).data(), out.data());
-            s.reset();
-            frames += T;
-        }
-        const double stream = (now() - t0) / double(frames) * 1e6;
-        std::printf("%-20s %10lld %9lld | %10.0f %10.0f     | %8.2f %8.2f\n", c.name, (long long)net.multiplyAdds(),
-                    (long long)net.parameterCount(), fps[0], fps[1], offline, stream);
+        std::printf("%-20s %10lld %16.0f %16.0f\n", c.name, (long long)c.spec.parameterCount(), fps[0], fps[1]);
     }
     return 0;
 }

@@ -22,3 +22,10 @@ target_compile_options(bench_synth_stages PRIVATE -msimd128 -fwasm-exceptions)
 target_link_options(bench_synth_stages PRIVATE -fwasm-exceptions -O3 -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=node)
 # .cjs: the glue is CommonJS, and the repository's package.json says "type": "module".
 set_target_properties(bench_synth_stages PROPERTIES SUFFIX .cjs)
+
+# bench_nn the same way: the encoder forward's cost per frame in WebAssembly.
+add_executable(bench_nn ../bench_nn.cpp)
+target_link_libraries(bench_nn PRIVATE mp_core)
+target_compile_options(bench_nn PRIVATE -msimd128 -fwasm-exceptions)
+target_link_options(bench_nn PRIVATE -fwasm-exceptions -O3 -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=node)
+set_target_properties(bench_nn PROPERTIES SUFFIX .cjs)

@@ -1,0 +1,60 @@
+// Cost of the portable encoder forward (src/nn) per 10 ms frame, offline (a
+// whole 3 s sequence at once) and streaming (one frame per push), for the
+// TCN and MLP sizes the encoder uses: 40 log-mel channels in, 16 out. Builds
+// natively (tools/bench) and as WebAssembly (tools/bench/wasm, run by Node).
+#include <chrono>
+#include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include "nn/streaming.hpp"
+
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+}  // namespace
+
+int main() {
+#if defined(__GLIBC__)
+    // As trainSgplvm does: otherwise glibc returns each forward's temporaries
+    // (T x channels, beyond its mmap threshold) to the OS and the next forward
+    // pays the page faults again, doubling the offline figure.
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+    using mp::nn::Frames;
+    const int D = 40, O = 16, T = 300;
+    struct Case {
+        const char* name;
+        mp::nn::Spec spec;
+    };
+    const Case cases[] = {{"tcn C=64 B=5 F=4", mp::nn::tcnSpec(D, 64, 5, O, 3, 4)},
+                          {"tcn C=128 B=5 F=4", mp::nn::tcnSpec(D, 128, 5, O, 3, 4)},
+                          {"mlp 2x256 P=12 F=8", mp::nn::mlpSpec(D, 12, 8, {256, 256}, O)}};
+    std::printf("%-20s %10s %9s %14s %14s\n", "network", "MACs/frame", "params", "offline us/fr", "stream us/fr");
+    for (const Case& c : cases) {
+        mp::nn::Network net(c.spec);
+        // Weights do not change the cost; small ones keep the activations finite.
+        for (int i = 0; i < net.convCount(); ++i) net.conv(i).weights.setConstant(0.01f);
+        const Frames x = Frames::Constant(T, D, 0.5f);
+        double t0 = now();
+        int reps = 0;
+        while (now() - t0 < 1.0 || reps < 3) net.forward(x), ++reps;
+        const double offline = (now() - t0) / reps / T * 1e6;
+        mp::nn::StreamingNetwork s(net);
+        Eigen::VectorXf out(O);
+        long frames = 0;
+        t0 = now();
+        while (now() - t0 < 1.0) {
+            for (Eigen::Index n = 0; n < T; ++n) s.push(x.row(n).data(), out.data());
+            s.reset();
+            frames += T;
+        }
+        const double stream = (now() - t0) / double(frames) * 1e6;
+        std::printf("%-20s %10lld %9lld %14.2f %14.2f\n", c.name, (long long)net.multiplyAdds(),
+                    (long long)net.parameterCount(), offline, stream);
+    }
+    return 0;
+}
