@@ -34,7 +34,6 @@ public:
     Encoder& operator=(Encoder&&) noexcept;
 
     const nn::Spec& spec() const;
-    const EncoderOptions& options() const;
 
     // Predictions as nn::Network::forward makes them (T_i x outputs), for
     // all sequences in one padded batch. The graph is kept for backward().

@@ -67,7 +67,6 @@ public:
     Eigen::MatrixXd predict(const Eigen::MatrixXd& audio) const override;
     std::string name() const override { return options_.architecture == Architecture::Mlp ? "mlp" : "tcn"; }
 
-    const Options& options() const { return options_; }
     const nn::Network& network() const { return network_; }  // on standardised audio and visual
     const TrainResult& training() const { return result_; }
 

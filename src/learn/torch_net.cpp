@@ -110,7 +110,6 @@ Encoder::Encoder(Encoder&&) noexcept = default;
 Encoder& Encoder::operator=(Encoder&&) noexcept = default;
 
 const nn::Spec& Encoder::spec() const { return impl_->spec; }
-const EncoderOptions& Encoder::options() const { return impl_->options; }
 
 std::vector<nn::Frames> Encoder::forward(const std::vector<nn::Frames>& inputs, bool withDropout) {
     if (inputs.empty()) throw std::invalid_argument("Encoder forward: no sequences");

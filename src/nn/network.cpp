@@ -18,7 +18,7 @@ void Network::compile(const std::vector<Layer>& layers) {
             case LayerKind::Conv:
                 steps_.push_back({Step::Op::Conv, int(convs_.size())});
                 convLayers_.push_back(l);
-                convs_.push_back({Frames::Zero(l.out, l.kernel * l.in), Eigen::VectorXf::Zero(l.out)});
+                convs_.push_back({Eigen::MatrixXf::Zero(l.out, l.kernel * l.in), Eigen::VectorXf::Zero(l.out)});
                 break;
             case LayerKind::Relu: steps_.push_back({Step::Op::Relu, 0}); break;
             case LayerKind::Tanh: steps_.push_back({Step::Op::Tanh, 0}); break;

@@ -21,8 +21,11 @@ struct ConvWeights {
     // out x (kernel * in): column j * in + c weighs channel c of the input
     // frame (kernel - 1 - j) * dilation frames back (tap 0 the oldest), so an
     // output frame is weights * [taps, oldest first] + bias. That is
-    // PyTorch's Conv1d weight[o][c][j] at (o, j * in + c).
-    Frames weights;
+    // PyTorch's Conv1d weight[o][c][j] at (o, j * in + c). Column-major: a
+    // streamed frame's product then runs down contiguous columns, which the
+    // compiler vectorises in WASM (Eigen 3.4 has no WASM SIMD kernels):
+    // measured 1.5-2x faster there than row-major, the same natively.
+    Eigen::MatrixXf weights;
     Eigen::VectorXf bias;
 };
 

@@ -120,7 +120,7 @@ void Network::save(io::Container& c, const std::string& prefix, WeightFormat for
     c.putInts(prefix + "layers", rows, {uint64_t(rows.size() / kLayerFields), uint64_t(kLayerFields)});
     for (int i = 0; i < convCount(); ++i) {
         const Layer& l = convLayers_[size_t(i)];
-        const Frames& w = convs_[size_t(i)].weights;
+        const Eigen::MatrixXf& w = convs_[size_t(i)].weights;
         const std::string name = prefix + "conv" + std::to_string(i);
         if (!w.allFinite() || !convs_[size_t(i)].bias.allFinite())
             throw std::invalid_argument("nn save: conv " + std::to_string(i) + " has a non-finite weight");
@@ -182,7 +182,7 @@ Network Network::load(const io::Container& c, const std::string& prefix) {
         const io::Array& a = rd.shaped(name + "/w", half ? io::DType::I16 : io::DType::F32,
                                        {uint64_t(l.out), uint64_t(l.in), uint64_t(l.kernel)});
         const io::Array& b = rd.shaped(name + "/b", io::DType::F32, {uint64_t(l.out)});
-        Frames& w = net.convs_[size_t(i)].weights;
+        Eigen::MatrixXf& w = net.convs_[size_t(i)].weights;
         size_t k = 0;
         for (int o = 0; o < l.out; ++o)
             for (int ch = 0; ch < l.in; ++ch)

@@ -96,6 +96,7 @@ TEST(LearnTorch, ForwardEqualsNnForwardForImportedWeights) {
         Network net(spec);
         randomise(net, 21);
         Encoder enc(net);
+        EXPECT_EQ(enc.spec(), spec);
         // Sequences of different lengths share one padded batch.
         const std::vector<Frames> inputs = {noise(50, 4, 1), noise(1, 4, 2), noise(77, 4, 3)};
         const std::vector<Frames> torchOut = enc.forward(inputs);
