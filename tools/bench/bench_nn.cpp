@@ -1,7 +1,8 @@
 // Cost of the portable encoder forward (src/nn) per 10 ms frame, offline (a
 // whole 3 s sequence at once) and streaming (one frame per push), for the
 // TCN and MLP sizes the encoder uses: 40 log-mel channels in, 16 out. Builds
-// natively (tools/bench) and as WebAssembly (tools/bench/wasm, run by Node).
+// natively (build/native/tools/bench/bench_nn) and as WebAssembly
+// (tools/bench/wasm; `node --no-experimental-fetch build/bench-wasm/bench_nn.cjs`).
 #include <chrono>
 #include <cstdio>
 #if defined(__GLIBC__)
