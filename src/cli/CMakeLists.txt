@@ -15,7 +15,7 @@ add_library(mp_cli STATIC
   cmd_render.cpp
   cmd_eval.cpp
 )
-target_link_libraries(mp_cli PUBLIC mp_native CLI11::CLI11)
+target_link_libraries(mp_cli PUBLIC mp_experiment CLI11::CLI11)
 target_compile_options(mp_cli PRIVATE -Wall -Wextra)
 
 add_executable(mouthpiece main.cpp)

@@ -73,7 +73,7 @@ void defineEval(CLI::App& app, EvalArgs& args) {
         ->check(atLeast(0));
     app.add_option("--methods", args.methods,
                    "comma-separated, from sgplvm-a, sgplvm-b (the paper's initialisations, refined), sgplvm-bc (the "
-                   "back-constraint alone), voice-puppetry, mean, energy, ridge, knn")
+                   "back-constraint alone), voice-puppetry, mean, energy, ridge, knn, mlp, tcn")
         ->type_name("LIST");
     app.add_option("--sgplvm-iterations", g.maxIterations, "SGPLVM joint optimisation iterations")
         ->type_name("N")

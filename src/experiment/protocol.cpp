@@ -8,6 +8,7 @@
 #include "aam/shape.hpp"
 #include "eval/model_selection.hpp"
 #include "eval/sgplvm_method.hpp"
+#include "learn/regressors.hpp"
 #include "stats/significance.hpp"
 #include "synth/front_end.hpp"
 
@@ -37,7 +38,9 @@ const std::vector<std::pair<std::string, std::string>>& baselineNames() {
 
 bool isSgplvm(const std::string& name) { return name == "sgplvm-a" || name == "sgplvm-b" || name == "sgplvm-bc"; }
 
-// The baselines of standardMethods() (their validated settings) by protocol name.
+// The baselines of standardMethods() (their validated settings) and the
+// neural ones (trained with libtorch, predicting with the portable forward)
+// by protocol name.
 std::map<std::string, std::unique_ptr<AudioToVisual>> baselines(uint64_t seed) {
     std::map<std::string, std::unique_ptr<AudioToVisual>> byName;
     for (auto& m : standardMethods(seed)) {
@@ -45,7 +48,22 @@ std::map<std::string, std::unique_ptr<AudioToVisual>> baselines(uint64_t seed) {
         for (const auto& [protocolName, methodName] : baselineNames())
             if (name == methodName) byName[protocolName] = std::move(m);
     }
+    byName["mlp"] = std::make_unique<learn::NeuralRegressor>(learn::mlpOptions({}, seed));
+    byName["tcn"] = std::make_unique<learn::NeuralRegressor>(learn::tcnOptions({}, seed));
     return byName;
+}
+
+// What a run's notes say of a trained method: its validated setting, or a
+// neural network's training.
+std::string trainingNote(const AudioToVisual& method) {
+    if (const auto* v = dynamic_cast<const ValidatedModel*>(&method)) return v->chosenLabel();
+    if (const auto* n = dynamic_cast<const learn::NeuralRegressor*>(&method)) {
+        const learn::TrainResult& t = n->training();
+        return "best epoch " + std::to_string(t.bestEpoch) + " of " + std::to_string(t.history.size()) + ", " +
+               std::to_string(n->network().parameterCount()) + " weights, trained in " +
+               std::to_string(int(t.seconds)) + " s";
+    }
+    return {};
 }
 
 Eigen::MatrixXd toDouble(const Eigen::MatrixXf& m) { return m.cast<double>(); }
@@ -127,8 +145,8 @@ Json pairedTests(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 const std::vector<std::string>& protocolMethodNames() {
-    static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "sgplvm-bc", "voice-puppetry",
-                                                   "mean",     "energy",   "ridge",     "knn"};
+    static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "sgplvm-bc", "voice-puppetry", "mean",
+                                                   "energy",   "ridge",    "knn",       "mlp",            "tcn"};
     return names;
 }
 
@@ -341,7 +359,7 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
         }
         AudioToVisual& method = *others.at(name);
         const MethodScores s = evaluateMethod(method, train, test, reconstruct);
-        if (const auto* v = dynamic_cast<const ValidatedModel*>(&method)) result.notes[name] = v->chosenLabel();
+        if (const std::string note = trainingNote(method); !note.empty()) result.notes[name] = note;
         keep(name, method, s);
     }
     return result;

@@ -23,7 +23,8 @@ namespace mp::experiment {
 
 // Methods of the comparison by their protocol names: sgplvm-a, sgplvm-b
 // (the paper's two initialisations, each refined), sgplvm-bc (the
-// back-constraint alone, no refinement), voice-puppetry, mean, energy, ridge, knn.
+// back-constraint alone, no refinement), voice-puppetry, mean, energy, ridge,
+// knn, mlp and tcn (learn/regressors.hpp: at most 2 future frames).
 const std::vector<std::string>& protocolMethodNames();
 // The four scores of every method (evaluate.hpp), as named in results.json.
 const std::vector<std::string>& protocolMetricNames();  // rms_aam, lmd_px, mouth_corr, rms_delta

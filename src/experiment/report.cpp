@@ -12,7 +12,8 @@
 namespace mp::experiment {
 namespace {
 
-const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#bcbd22", "#9467bd", "#8c564b", "#17becf"};
+const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#bcbd22",
+                                "#9467bd", "#8c564b", "#17becf", "#d62728", "#e377c2"};
 
 std::string fmt(double v, int digits = 3) {
     if (!std::isfinite(v)) return "&ndash;";
@@ -247,7 +248,7 @@ std::string exampleSection(const ReportInputs& in) {
                     "parameters, against the opening of the tracked landmarks (black; gaps are frames without a "
                     "usable face). Dashed: the same from the AAM parameters of the tracked face, the best any method "
                     "predicting AAM parameters can do.</p>";
-    for (const char* m : {"voice-puppetry", "sgplvm-a", "sgplvm-b", "sgplvm-bc", "ridge"})
+    for (const char* m : {"voice-puppetry", "sgplvm-a", "sgplvm-b", "sgplvm-bc", "ridge", "tcn"})
         if (openings.count(m))
             s += "<div>" + trajectoryChart(truth, truthAam, openings[m], m, colourOf(in.config, m), lo, hi) + "</div>";
 

@@ -37,7 +37,7 @@ add_executable(mp_tests
   test_synth.cpp
   test_common.cpp
 )
-target_link_libraries(mp_tests PRIVATE mp_learn GTest::gtest_main)
+target_link_libraries(mp_tests PRIVATE mp_experiment GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
 # and the committed fixtures through MOUTHPIECE_FIXTURES.
 target_compile_definitions(mp_tests PRIVATE
