@@ -7,7 +7,7 @@ endfunction()
 
 mp_bench(bench_mfcc mp_native)
 mp_bench(bench_gp_eval mp_core)
-mp_bench(bench_stream mp_native)
+mp_bench(bench_stream mp_experiment)
 # Portable (mp_core only): tools/bench/wasm builds the same source as WebAssembly.
 mp_bench(bench_synth_stages mp_core)
 mp_bench(bench_nn mp_core)
