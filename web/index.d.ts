@@ -6,8 +6,8 @@ export const FPS: 25;
 export const DEFAULT_LOOKAHEAD: number;
 /** Refinement iterations per frame a stream uses unless told otherwise (only with a look-ahead). */
 export const DEFAULT_STREAM_ITERATIONS: number;
-/** Refinement iterations of offline synthesis unless told otherwise. */
-export const DEFAULT_OFFLINE_ITERATIONS: number;
+/** Refinement iterations of offline synthesis unless told otherwise (0). */
+export const DEFAULT_OFFLINE_ITERATIONS: 0;
 
 export interface CreateOptions {
   /** The model (.mpm) as bytes or a URL string (in Node also a file path); default: the bundled GRID s1 model. */
@@ -25,7 +25,10 @@ export interface CreateOptions {
 export interface SynthesizeOptions {
   /** Latent initialisation: back-constraint ('bc', default) or HMM/Viterbi ('hmm'). */
   init?: 'bc' | 'hmm';
-  /** Refinement iterations under the GP likelihood and dynamics (default 20; 0 keeps the initialisation). */
+  /**
+   * Refinement iterations under the GP likelihood and dynamics (default DEFAULT_OFFLINE_ITERATIONS, 0:
+   * the initialisation kept, the fastest and on held-out GRID clips the most accurate with 'bc').
+   */
   iterations?: number;
 }
 

@@ -12,10 +12,13 @@ export const FPS = 25;
 // refining it under the audio GP and the dynamics (tools/bench/bench_stream.cpp,
 // models/README.md) and waits for the least audio.
 export const DEFAULT_LOOKAHEAD = 0;
-// Streaming refinement iterations per frame by default (see tools/bench/bench_synth.mjs
-// for the cost per iteration count); offline synthesis refines with 20.
+// Streaming refinement iterations per frame by default, used only with a
+// look-ahead (see tools/bench/bench_synth.mjs for the cost per iteration count).
 export const DEFAULT_STREAM_ITERATIONS = 5;
-export const DEFAULT_OFFLINE_ITERATIONS = 20;
+// Offline synthesis keeps the back-constraint's latent points unrefined by
+// default: on the held-out clips that is both faster and more accurate than
+// the paper's 20 iterations (models/README.md), as for the CLI.
+export const DEFAULT_OFFLINE_ITERATIONS = 0;
 
 const DEFAULT_MODEL = '../models/grid-s1.mpm';  // relative to this module
 const inNode = typeof process === 'object' && typeof process.versions?.node === 'string';

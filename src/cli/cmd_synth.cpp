@@ -66,7 +66,10 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
                    "only); without it the whole recording is synthesised offline")
         ->type_name("K")
         ->check(atLeast(0));
-    app.add_option("--iterations", args.iterations, "refinement iterations under the GP likelihood and dynamics")
+    app.add_option("--iterations", args.iterations,
+                   "refinement iterations under the GP likelihood and dynamics (default: 0 offline, the "
+                   "back-constraint alone, which is the most accurate on held-out GRID clips; 5 per frame with "
+                   "--lookahead)")
         ->type_name("N")
         ->check(atLeast(0));
     app.callback([&args] {
@@ -83,11 +86,11 @@ int runSynth(const SynthArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     synth::SynthResult r;
     if (args.lookahead) {
-        r = streamRecording(model, audio, *args.lookahead, args.iterations);
+        r = streamRecording(model, audio, *args.lookahead, refinementIterations(args));
     } else {
         synth::SynthOptions opt;
         opt.init = synth::parseLatentInit(args.init);
-        opt.refineIterations = args.iterations;
+        opt.refineIterations = refinementIterations(args);
         r = synth::synthesize(model, audio.samples.data(), audio.samples.size(), audio.sampleRate, opt);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -98,6 +98,10 @@ for (const { id, rate } of CLIPS) {
       assertClose(out, nativeSynth(id, ['--init', init]), `${id} ${init}`);
     });
   }
+  test(`offline synthesis of ${id} refined by 5 iterations equals the native CLI's`, () => {
+    const out = synth.synthesize(audio[id].samples, audio[id].sampleRate, { iterations: 5 });
+    assertClose(out, nativeSynth(id, ['--iterations', '5']), `${id} 5 iterations`);
+  });
 }
 
 test('streaming synthesis in uneven chunks equals the native streaming CLI', () => {

@@ -11,6 +11,8 @@
 #include "test_paths.hpp"
 
 using mp::cli::CommandLine;
+using mp::cli::kStreamIterations;
+using mp::cli::refinementIterations;
 
 namespace {
 
@@ -96,16 +98,19 @@ TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheBackConstraint) {
     EXPECT_EQ(d->synth.paramsCsv, "p.csv");
     EXPECT_EQ(d->synth.init, "bc");
     EXPECT_FALSE(d->synth.lookahead);
-    EXPECT_EQ(d->synth.iterations, 20);
+    EXPECT_FALSE(d->synth.iterations);
+    EXPECT_EQ(refinementIterations(d->synth), 0);  // offline: the back-constraint alone
 
     const auto c = parse(
-        "synth m.mpm in.mpg -o out.mp4 --side-by-side in.mpg --landmarks lm.csv --init hmm --iterations 0");
+        "synth m.mpm in.mpg -o out.mp4 --side-by-side in.mpg --landmarks lm.csv --init hmm --iterations 5");
     EXPECT_EQ(c->synth.video, "out.mp4");
     EXPECT_EQ(c->synth.render.sideBySidePath, "in.mpg");
     EXPECT_EQ(c->synth.landmarksCsv, "lm.csv");
     EXPECT_EQ(c->synth.init, "hmm");
-    EXPECT_EQ(c->synth.iterations, 0);
-    EXPECT_EQ(*parse("synth m.mpm in.wav --params p.csv --lookahead 2")->synth.lookahead, 2);
+    EXPECT_EQ(refinementIterations(c->synth), 5);
+    const auto s = parse("synth m.mpm in.wav --params p.csv --lookahead 2");
+    EXPECT_EQ(*s->synth.lookahead, 2);
+    EXPECT_EQ(refinementIterations(s->synth), kStreamIterations);
 
     expectRefused("synth m.mpm in.wav", "nothing to write");
     expectRefused("synth m.mpm in.wav --params p.csv --init viterbi", "--init");

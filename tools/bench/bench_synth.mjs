@@ -22,7 +22,7 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { gzipSync } from 'node:zlib';
 
-import { createSynthesizer } from '../../web/index.mjs';
+import { createSynthesizer, DEFAULT_OFFLINE_ITERATIONS } from '../../web/index.mjs';
 import { loadCore } from '../../web/mouthpiece-core.mjs';
 
 const repoRoot = fileURLToPath(new URL('../..', import.meta.url));
@@ -105,8 +105,10 @@ idle.push(samples.subarray(0, QUANTUM), RATE);
 const pushMs = best(() => { for (let i = 0; i < PUSHES; i++) idle.push(empty, RATE); });
 idle.dispose();
 console.log(`  binding overhead per push (empty chunk) ${us(pushMs / PUSHES)}`);
-const offlineMs = best(() => synth.synthesize(samples, RATE));
-console.log(`  offline synthesis (bc, 20 iterations) per frame ${us(offlineMs / frames)}`);
+for (const iterations of [0, 20]) {
+  const offlineMs = best(() => synth.synthesize(samples, RATE, { iterations }));
+  console.log(`  offline synthesis (bc, ${iterations} iterations${iterations === DEFAULT_OFFLINE_ITERATIONS ? ', the default' : ''}) per frame ${us(offlineMs / frames)}`);
+}
 synth.dispose();
 
 // ---- the stage split, natively and as WASM ----
