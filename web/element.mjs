@@ -8,7 +8,9 @@
 // src (an audio file: the element shows player controls and the face speaks
 // it), microphone (shows a button that starts the microphone), lookahead
 // (frames, default 0: the back-constraint alone). Methods: attachMicrophone(),
-// attachMediaElement(el), speak(audioBuffer), stop(); `face` is the TalkingFace behind it.
+// attachMediaElement(el), decode(bytes), speak(audioBuffer), stop(); `face` is
+// the TalkingFace behind it. Every face on a page shares the model download,
+// the compiled WebAssembly and the AudioContext (face-resources.mjs).
 // Events: `frame` (detail = { time, index, params, landmarks, variance, level,
 // contextTime, emitted }: time is the start of the frame's audio in seconds
 // from the start of the source, index counts frames at the synthesiser's rate
@@ -104,6 +106,10 @@ export class MouthpieceFaceElement extends HTMLElement {
   attachMediaElement(element) {
     this.clearError();
     return this.face.attachMediaElement(element);
+  }
+
+  decode(bytes) {
+    return this.face.decode(bytes);
   }
 
   speak(audioBuffer) {

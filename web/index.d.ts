@@ -1,4 +1,4 @@
-// Type declarations of the mouthpiece package (web/index.mjs).
+// Type declarations of the mouthpiece package's main entry (web/index.mjs).
 
 /** Frames per second of the shipped model's results; a synthesiser's own rate is its `fps`. */
 export const FPS: 25;
@@ -131,3 +131,10 @@ export declare class Synthesizer {
 }
 
 export function createSynthesizer(options?: CreateOptions): Promise<Synthesizer>;
+
+// The page-side modules have their own entry points (they need a DOM, and
+// this one runs in AudioWorklets too); their types are re-exported here as
+// types only, for annotations: import the values from 'mouthpiece/talking-face',
+// 'mouthpiece/element' and 'mouthpiece/face-metrics'.
+export type { FaceError, FaceErrorKind, FaceFrame, FaceLatency, FaceSource, FaceStats, SourceKind, TalkingFace, TalkingFaceEventMap, TalkingFaceOptions } from './talking-face.js';
+export type { MouthpieceFaceElement, MouthpieceFaceEventMap } from './element.js';

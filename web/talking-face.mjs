@@ -16,20 +16,14 @@
 // port, minus how far the audio graph renders ahead of what is heard
 // (getOutputTimestamp); each display frame draws the frame whose audio is
 // being heard. `latency` reports the figures.
-import { fetchBytes } from './fetch-bytes.mjs';
+import { FaceError } from './face-error.mjs';
+import { acquireAudioContext, loadModel, loadWasm, releaseAudioContext } from './face-resources.mjs';
 import { FrameRing } from './frame-ring.mjs';
-import { createSynthesizer, DEFAULT_LOOKAHEAD } from './index.mjs';
+import { DEFAULT_LOOKAHEAD } from './index.mjs';
 import { FaceRenderer } from './renderer.mjs';
 import { FrameTimeline } from './timeline.mjs';
 
-// Errors with a plain-language message for the page; `kind` says which.
-export class FaceError extends Error {
-  constructor(kind, message, cause) {
-    super(message, { cause });
-    this.name = 'FaceError';
-    this.kind = kind;  // 'microphone' | 'webgl' | 'model' | 'audio'
-  }
-}
+export { FaceError };
 
 const RING_SECONDS = 2;  // of frames in shared memory: what a page that stops drawing (a hidden tab) can catch up on
 const RECENT = 100;  // measurements kept for the figures in `latency`
@@ -65,16 +59,6 @@ function microphoneError(e) {
   return new FaceError('microphone', messages[e?.name] ?? `The microphone could not be started: ${e?.message ?? e}`, e);
 }
 
-// The model and the synthesiser's .wasm, failures told as the page shows them.
-function fetchFacePart(url, what) {
-  return fetchBytes(url, what).catch((e) => {
-    throw new FaceError('model', e.message, e);
-  });
-}
-
-const wasmUrl = new URL('./dist/mouthpiece.wasm', import.meta.url);
-const workletUrl = new URL('./worklet.mjs', import.meta.url);
-
 // A media element can feed one MediaElementAudioSourceNode in its life.
 const elementSources = new WeakMap();
 
@@ -103,34 +87,19 @@ export class TalkingFace extends EventTarget {
     this.ready.catch((e) => this.#fail(e));
   }
 
-  // Model, core and renderer; the audio graph waits for the first source
-  // (browsers start an AudioContext only after a user gesture).
+  // Model, core and renderer (model and core shared with the page's other
+  // faces); the audio graph waits for the first source (browsers start an
+  // AudioContext only after a user gesture).
   async #load() {
-    const { model } = this.options;
-    const [bytes, wasmModule] = await Promise.all([
-      typeof model === 'string' || model instanceof URL ? fetchFacePart(String(model), 'face model') : new Uint8Array(model),
-      fetchFacePart(wasmUrl.href, 'synthesiser (WebAssembly)').then((b) => WebAssembly.compile(b)),
-    ]);
-    let synth;
+    const [{ bytes, appearance, info, fps }, wasmModule] = await Promise.all([loadModel(this.options.model), loadWasm()]);
+    Object.assign(this, { modelBytes: bytes, wasmModule, appearance, info, fps });
     try {
-      synth = await createSynthesizer({ model: bytes, wasmModule });
-    } catch (e) {
-      throw new FaceError('model', `The face model could not be read: ${e.message}`, e);
-    }
-    this.appearance = synth.appearance();
-    this.info = synth.info;
-    this.fps = synth.fps;
-    synth.dispose();
-    this.modelBytes = bytes;
-    this.wasmModule = wasmModule;
-    try {
-      this.renderer = new FaceRenderer(this.canvas, this.appearance);
+      this.renderer = new FaceRenderer(this.canvas, appearance);
     } catch (e) {
       throw new FaceError('webgl', e.message, e);
     }
-    const a = this.appearance;
     this.timeline = new FrameTimeline();
-    this.neutral = { params: new Float32Array(a.paramCount), landmarks: a.meanShape };
+    this.neutral = { params: new Float32Array(appearance.paramCount), landmarks: appearance.meanShape };
     this.#startAnimation();
   }
 
@@ -141,12 +110,13 @@ export class TalkingFace extends EventTarget {
     return error;
   }
 
-  // The AudioContext and the synthesiser worklet, made once.
+  // This face's synthesiser worklet and sound delay in the page's shared
+  // AudioContext, made once.
   async #audio() {
     await this.ready;
     this.audioReady ??= (async () => {
-      const ctx = new AudioContext({ latencyHint: 'interactive' });
-      await ctx.audioWorklet.addModule(workletUrl.href);
+      const ctx = await acquireAudioContext();
+      this.holdsContext = true;
       const { node, ring } = this.#worklet(ctx);
       node.connect(ctx.destination);  // silent; keeps the node pulled by the graph
       const ready = await new Promise((resolve, reject) => {
@@ -284,7 +254,9 @@ export class TalkingFace extends EventTarget {
     this.source = {
       kind, node, audible,
       stop: () => {
-        node.disconnect();
+        // Only this face's connections: a media element's node may feed another face too.
+        node.disconnect(audio.node);
+        if (audible) node.disconnect(audio.delay);
         stopSource(node);
       },
     };
@@ -426,7 +398,11 @@ export class TalkingFace extends EventTarget {
     clearInterval(this.drainTimer);
     this.resizeObserver?.disconnect();
     this.stop();
-    this.audioReady?.then(({ ctx }) => ctx.close());
+    if (this.audio) {
+      this.audio.node.disconnect();
+      this.audio.delay.disconnect();
+    }
+    if (this.holdsContext) releaseAudioContext();
     this.renderer?.dispose();
   }
 }
