@@ -92,16 +92,23 @@ async function samples() {
   return present;
 }
 
-async function sendFile(res, file, method) {
+// The file, or the byte range a media element asks for (so players can seek).
+async function sendFile(req, res, file) {
   const info = await stat(file);
   if (!info.isFile()) throw Object.assign(new Error('not a file'), { code: 'ENOENT' });
-  res.writeHead(200, {
-    'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream',
-    'content-length': info.size,
-    'cache-control': 'no-cache',
-  });
-  if (method === 'HEAD') return res.end();
-  createReadStream(file).pipe(res);
+  const headers = { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-cache', 'accept-ranges': 'bytes' };
+  const [, from, to] = /^bytes=(\d*)-(\d*)$/.exec(req.headers.range ?? '') ?? [];
+  let start = 0, end = info.size - 1, status = 200;
+  if (from !== undefined && (from || to)) {
+    start = from ? Number(from) : Math.max(0, info.size - Number(to));
+    end = from && to ? Math.min(Number(to), info.size - 1) : info.size - 1;
+    if (start > end) return res.writeHead(416, { 'content-range': `bytes */${info.size}` }).end();
+    status = 206;
+    headers['content-range'] = `bytes ${start}-${end}/${info.size}`;
+  }
+  res.writeHead(status, { ...headers, 'content-length': end - start + 1 });
+  if (req.method === 'HEAD' || info.size === 0) return res.end();
+  createReadStream(file, { start, end }).pipe(res);
 }
 
 export function startServer({ port = 8080, host = '127.0.0.1', model = process.env.MOUTHPIECE_MODEL,
@@ -123,19 +130,19 @@ export function startServer({ port = 8080, host = '127.0.0.1', model = process.e
       } else if (p === '/api/samples') {
         res.writeHead(200, { 'content-type': 'application/json' }).end(JSON.stringify(await samples()));
       } else if (p === '/models/grid-s1.mpm') {
-        await sendFile(res, modelFile, req.method);
+        await sendFile(req, res, modelFile);
       } else if (/^\/grid\/[a-z0-9]+\.webm$/.test(p)) {
-        await sendFile(res, await gridWebm(path.basename(p, '.webm')), req.method);
+        await sendFile(req, res, await gridWebm(path.basename(p, '.webm')));
       } else if (p.startsWith('/web/dist/')) {
         const file = inside(distDir, p.slice('/web/dist/'.length));
         if (!file) return res.writeHead(404).end('not found');
-        await sendFile(res, file, req.method);
+        await sendFile(req, res, file);
       } else {
         const [, top, rest] = /^\/(web|models)\/(.*)$/.exec(p) ?? [];
         let file = top && inside(path.join(repoRoot, top), rest || '.');
         if (!file) return res.writeHead(404).end('not found');
         if (p.endsWith('/')) file = path.join(file, 'index.html');
-        await sendFile(res, file, req.method);
+        await sendFile(req, res, file);
       }
     } catch (e) {
       if (res.headersSent) return res.destroy(e);

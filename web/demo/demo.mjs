@@ -1,5 +1,5 @@
-// The demo page: microphone, dropped files and GRID sample sentences driving
-// one <mouthpiece-face>, with a live plot and timing figures.
+// The demo page: microphone, dropped or picked files and GRID sample
+// sentences driving one <mouthpiece-face>, with a live plot and timing figures.
 import '../element.mjs';
 import { mouthOpening } from '../face-metrics.mjs';
 
@@ -22,9 +22,17 @@ face.addEventListener('error', (e) => {
 });
 
 // --- sources -----------------------------------------------------------------
+// Files and sample sentences play through one <audio> player (pause, seek and
+// progress from its controls). Each choice replaces the player's source, which
+// cancels whatever was still loading, so an earlier, slower choice can never
+// start over a later one.
+
+const player = $('player');
+const status = $('status');
 
 function stopAll() {
   face.stop();
+  player.pause();
   video.pause();
 }
 
@@ -32,54 +40,92 @@ micButton.onclick = async () => {
   if (face.face.source?.kind === 'microphone') return stopAll();
   hideBanner();
   stopAll();
+  $('player-box').hidden = true;
   await face.attachMicrophone().catch(() => { /* shown by the error event */ });
 };
 
-async function speakFile(file) {
+$('stop').onclick = () => {
+  stopAll();
+  player.currentTime = 0;
+  status.textContent = `Stopped: ${player.dataset.label}`;
+};
+
+const playing = () => face.face.source?.node?.mediaElement === player;
+
+// Plays `url` (labelled `label`); with `withVideo`, the same file's picture
+// beside the face, shown once it has a frame to show.
+async function play(url, label, { withVideo }) {
   hideBanner();
   stopAll();
+  if (player.src.startsWith('blob:')) URL.revokeObjectURL(player.src);
   $('real').hidden = true;
+  if (withVideo) video.src = url;
+  else video.removeAttribute('src');
+  player.dataset.label = label;
+  player.src = url;
+  $('player-box').hidden = false;
   try {
-    const buffer = await face.face.decode(await file.arrayBuffer());
-    await face.speak(buffer);
-  } catch { /* shown by the error event */ }
+    await face.attachMediaElement(player);
+    await player.play();
+  } catch (e) {
+    if (e.name !== 'AbortError') showBanner(`${label} could not be played: ${e.message}`);  // AbortError: replaced by a later choice
+  }
 }
 
+player.addEventListener('loadstart', () => { status.textContent = `Loading ${player.dataset.label}…`; });
+player.addEventListener('waiting', () => { status.textContent = `Loading ${player.dataset.label}…`; });
+player.addEventListener('playing', () => { status.textContent = `Playing ${player.dataset.label}`; });
+player.addEventListener('error', () => {
+  if (!player.getAttribute('src')) return;
+  status.textContent = '';
+  showBanner(`${player.dataset.label} could not be played (${player.error?.message || 'the browser cannot decode it'}).`);
+});
+// Played again from its controls after a stop: the face listens again.
+player.addEventListener('play', () => {
+  if (!playing()) face.attachMediaElement(player).catch(() => { /* shown by the error event */ });
+});
+// The face goes back to rest once the end has been heard (the sound is delayed).
+player.addEventListener('ended', () => {
+  status.textContent = `Played ${player.dataset.label}`;
+  setTimeout(() => { if (player.ended && playing()) face.stop(); }, face.face.latency?.soundDelayMs ?? 0);
+});
+
+// The real video plays muted beside the face and follows the player, as much
+// later as the sound is delayed, so picture, sound and synthesised face line up.
+let follow;
+const later = (action) => {
+  clearTimeout(follow);
+  follow = setTimeout(action, face.face.latency?.soundDelayMs ?? 0);
+};
+video.muted = true;
+video.addEventListener('loadeddata', () => { $('real').hidden = false; });
+player.addEventListener('playing', () => {
+  if (!video.getAttribute('src')) return;
+  const at = player.currentTime;
+  later(() => {
+    video.currentTime = at;
+    video.play().catch(() => { /* replaced by a later choice */ });
+  });
+});
+player.addEventListener('pause', () => later(() => video.pause()));
+player.addEventListener('seeking', () => later(() => { video.currentTime = player.currentTime; }));
+
+$('file').onchange = (e) => {
+  const file = e.target.files[0];
+  if (file) play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
+};
 const drop = $('drop');
-$('file').onchange = (e) => e.target.files[0] && speakFile(e.target.files[0]);
 drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
 drop.addEventListener('dragleave', () => drop.classList.remove('over'));
 drop.addEventListener('drop', (e) => {
   e.preventDefault();
   drop.classList.remove('over');
   const file = e.dataTransfer.files[0];
-  if (file) speakFile(file);
+  if (file) play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
 });
 
-// The real video plays muted beside the face, started as much later than the
-// sound as the sound is delayed, so picture, sound and synthesised face line up.
-async function playSample(id) {
-  hideBanner();
-  stopAll();
-  $('real').hidden = false;
-  const url = `/grid/${id}.webm`;
-  video.muted = true;
-  video.src = url;
-  try {
-    const response = await fetch(url);
-    if (!response.ok) throw new Error(`HTTP ${response.status}`);
-    const buffer = await face.face.decode(await response.arrayBuffer());
-    const startVideo = (e) => {
-      if (e.detail.kind !== 'buffer') return;
-      face.face.removeEventListener('sourcechange', startVideo);
-      setTimeout(() => video.play(), face.face.latency.soundDelayMs);
-    };
-    face.face.addEventListener('sourcechange', startVideo);
-    await face.speak(buffer);
-  } catch (e) {
-    showBanner(`The sample ${id} could not be played: ${e.message}`);
-  }
-}
+// A GRID sentence as it reads: "bin blue at f two now" -> "Bin blue at F two now".
+const sentence = (words) => words.replace(/\b[a-z]\b/g, (c) => c.toUpperCase()).replace(/^./, (c) => c.toUpperCase());
 
 async function listSamples() {
   const list = $('samples');
@@ -90,8 +136,11 @@ async function listSamples() {
     list.replaceChildren(...samples.map(({ id, words }) => {
       const item = document.createElement('li');
       const button = document.createElement('button');
-      button.textContent = `${id}: “${words}”`;
-      button.onclick = () => playSample(id);
+      const label = `“${sentence(words || id)}”`;
+      button.textContent = label;
+      button.title = `GRID clip ${id}`;
+      button.dataset.id = id;
+      button.onclick = () => play(`/grid/${id}.webm`, label, { withVideo: true });
       item.append(button);
       return item;
     }));
@@ -111,7 +160,20 @@ face.addEventListener('frame', (e) => {
   if (history.length > HISTORY_SECONDS * face.face.fps) history.shift();
 });
 
+// The plot is drawn when a frame arrives or it changes size, never while idle.
 const plot = $('plot');
+let plotQueued = false;
+function schedulePlot() {
+  if (plotQueued) return;
+  plotQueued = true;
+  requestAnimationFrame(() => {
+    plotQueued = false;
+    drawPlot();
+  });
+}
+face.addEventListener('frame', schedulePlot);
+new ResizeObserver(schedulePlot).observe(plot);
+
 function drawPlot() {
   const dpr = devicePixelRatio || 1;
   const w = Math.round(plot.clientWidth * dpr), h = Math.round(plot.clientHeight * dpr);
@@ -135,7 +197,6 @@ function drawPlot() {
   series('level', '#888', peak('level'));
   series('variance', '#1a5fb4', peak('variance'));
   series('opening', '#c01c28', Math.max(0.2, peak('opening')));
-  requestAnimationFrame(drawPlot);
 }
 
 function showFigures() {
@@ -164,7 +225,6 @@ function showFigures() {
   micButton.textContent = source?.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 }
 setInterval(showFigures, 500);
-requestAnimationFrame(drawPlot);
 listSamples();
 
 if (new URLSearchParams(location.search).get('autostart') === 'mic') {
