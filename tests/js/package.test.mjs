@@ -5,6 +5,7 @@ import assert from 'node:assert/strict';
 import { copyFileSync, existsSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
+import { pathToFileURL } from 'node:url';
 
 import { createSynthesizer } from '../../web/index.mjs';
 import { extractWav, gridS1, modelPath, readWav, repoRoot, run, tempDir } from './helpers.mjs';
@@ -24,13 +25,28 @@ before(() => {
 after(() => tmp?.remove());
 
 test('the tarball holds the module, its types, the WASM and the model, and nothing of the sources', () => {
-  for (const f of ['package.json', 'web/index.mjs', 'web/index.d.ts', 'web/mouthpiece-core.mjs',
+  for (const f of ['package.json', 'LICENSE', 'web/index.mjs', 'web/index.d.ts', 'web/mouthpiece-core.mjs',
+                   'web/element.mjs', 'web/element.d.ts', 'web/talking-face.mjs', 'web/talking-face.d.ts',
+                   'web/face-metrics.mjs', 'web/face-metrics.d.ts', 'web/face-resources.mjs', 'web/worklet.mjs',
                    'web/dist/mouthpiece.mjs', 'web/dist/mouthpiece.wasm', 'models/README.md']) {
     assert.ok(tarball.entries.includes(f), `${f} is in the tarball`);
   }
   // Until the shipped model is committed, $MOUTHPIECE_MODEL stands in for it (see below).
   if (!process.env.MOUTHPIECE_MODEL) assert.ok(tarball.entries.includes(DEFAULT_MODEL), `${DEFAULT_MODEL} is in the tarball`);
   assert.ok(!tarball.entries.some((f) => /^(src|tests|tools|build)\//.test(f)), `no sources: ${tarball.entries}`);
+});
+
+test('an installed project resolves the page modules through the exports map', () => {
+  const script = path.join(project, 'resolve.mjs');
+  writeFileSync(script, `
+    const names = ['mouthpiece/element', 'mouthpiece/web/element.mjs', 'mouthpiece/talking-face', 'mouthpiece/face-metrics'];
+    const { mouthOpening } = await import('mouthpiece/face-metrics');
+    console.log(JSON.stringify({ resolved: names.map((n) => import.meta.resolve(n)), metrics: typeof mouthOpening }));
+  `);
+  const { resolved, metrics } = JSON.parse(run('node', [script]));
+  const installed = pathToFileURL(path.join(project, 'node_modules', 'mouthpiece')).href;
+  assert.deepEqual(resolved, ['element', 'element', 'talking-face', 'face-metrics'].map((m) => `${installed}/web/${m}.mjs`));
+  assert.equal(metrics, 'function');
 });
 
 test('the installed package synthesises a GRID clip with its bundled model, as the repository does', async () => {
