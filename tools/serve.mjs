@@ -4,7 +4,8 @@
 // MPEG-1) to WebM in a cache outside the repository. Every response carries
 // the headers that make the pages cross-origin isolated (COOP same-origin,
 // COEP require-corp), so the synthesiser can hand its frames over in shared
-// memory; everything the pages load is same-origin, which COEP allows.
+// memory; everything the pages load is same-origin, which COEP allows. Files
+// are served whole or by byte range (so the demo's player can seek).
 //
 //   node tools/serve.mjs            port from $PORT, default 8080
 //   $MOUTHPIECE_MODEL               model file served as /models/grid-s1.mpm
