@@ -116,6 +116,10 @@ export class TalkingFace extends EventTarget {
     await this.ready;
     this.audioReady ??= (async () => {
       const ctx = await acquireAudioContext();
+      if (this.disposed) {
+        releaseAudioContext();
+        throw new FaceError('audio', 'The face was removed from the page before its audio started.');
+      }
       this.holdsContext = true;
       const { node, ring } = this.#worklet(ctx);
       node.connect(ctx.destination);  // silent; keeps the node pulled by the graph
@@ -393,6 +397,7 @@ export class TalkingFace extends EventTarget {
   }
 
   dispose() {
+    if (this.disposed) return;
     this.disposed = true;
     cancelAnimationFrame(this.raf);
     clearInterval(this.drainTimer);
@@ -403,6 +408,7 @@ export class TalkingFace extends EventTarget {
       this.audio.delay.disconnect();
     }
     if (this.holdsContext) releaseAudioContext();
+    this.holdsContext = false;
     this.renderer?.dispose();
   }
 }
