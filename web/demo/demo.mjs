@@ -41,6 +41,7 @@ micButton.onclick = async () => {
   hideBanner();
   stopAll();
   $('player-box').hidden = true;
+  $('real').hidden = true;
   await face.attachMicrophone().catch(() => { /* shown by the error event */ });
 };
 
@@ -110,10 +111,8 @@ player.addEventListener('playing', () => {
 player.addEventListener('pause', () => later(() => video.pause()));
 player.addEventListener('seeking', () => later(() => { video.currentTime = player.currentTime; }));
 
-$('file').onchange = (e) => {
-  const file = e.target.files[0];
-  if (file) play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
-};
+const playFile = (file) => play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
+$('file').onchange = (e) => e.target.files[0] && playFile(e.target.files[0]);
 const drop = $('drop');
 drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
 drop.addEventListener('dragleave', () => drop.classList.remove('over'));
@@ -121,7 +120,7 @@ drop.addEventListener('drop', (e) => {
   e.preventDefault();
   drop.classList.remove('over');
   const file = e.dataTransfer.files[0];
-  if (file) play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
+  if (file) playFile(file);
 });
 
 // A GRID sentence as it reads: "bin blue at f two now" -> "Bin blue at F two now".
