@@ -12,6 +12,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MOUTHPIECE_ASAN "Build with AddressSanitizer and UBSan (native only)" OFF)
+# With clang: coverage for libFuzzer on everything, and the libFuzzer target (tools/fuzz).
+option(MOUTHPIECE_LIBFUZZER "Build the libFuzzer target (clang; native only)" OFF)
 # Training is dominated by dense products; with AVX2/FMA Eigen runs them about
 # 3x faster. Off by default so binaries run on any x86-64 machine.
 option(MOUTHPIECE_MARCH_NATIVE "Optimise the native build for this machine's CPU (-march=native)" OFF)
@@ -25,8 +27,12 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb
           NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 
 if(MOUTHPIECE_ASAN AND NOT EMSCRIPTEN)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # UBSan reports are errors (the test suite and the fuzzers fail on the first).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOUTHPIECE_LIBFUZZER AND NOT EMSCRIPTEN)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(MOUTHPIECE_MARCH_NATIVE AND NOT EMSCRIPTEN)
   add_compile_options(-march=native)
@@ -89,6 +95,7 @@ else()
   add_subdirectory(src/experiment)
   add_subdirectory(src/cli)
   add_subdirectory(tools/bench)
+  add_subdirectory(tools/fuzz)
 
   enable_testing()
   add_subdirectory(tests/native)

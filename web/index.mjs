@@ -19,6 +19,11 @@ export const DEFAULT_STREAM_ITERATIONS = 5;
 // default: on the held-out clips that is both faster and more accurate than
 // the paper's 20 iterations (models/README.md), as for the CLI.
 export const DEFAULT_OFFLINE_ITERATIONS = 0;
+// Bounds on the integer options (the core holds them to the same):
+// 250 frames of look-ahead is 10 s of latency; 1000 iterations is far past
+// where refinement stops improving.
+export const MAX_LOOKAHEAD = 250;
+export const MAX_ITERATIONS = 1000;
 
 const DEFAULT_MODEL = '../models/grid-s1.mpm';  // relative to this module
 const inNode = typeof process === 'object' && typeof process.versions?.node === 'string';
@@ -29,10 +34,18 @@ function fail(message) {
   throw new Error(`mouthpiece: ${message}`);
 }
 
-function requireInt(value, name) {
-  if (!Number.isInteger(value) || value < 0) fail(`${name} must be a whole number >= 0, got ${value}`);
+function requireInt(value, name, max) {
+  if (!Number.isInteger(value) || value < 0 || value > max)
+    fail(`${name} must be a whole number in 0..${max}, got ${value}`);
   return value;
 }
+
+// A stream or synthesiser dropped without dispose() frees its WebAssembly
+// memory when it is garbage-collected (dispose() frees it at once). The
+// registry holds only the core handle, never the JS object.
+const collected = typeof FinalizationRegistry === 'function'
+  ? new FinalizationRegistry((release) => release())
+  : { register() {}, unregister() {} };
 
 function requirePcm(pcm, what) {
   if (!(pcm instanceof Float32Array)) fail(`${what}: pcm must be a mono Float32Array`);
@@ -120,11 +133,13 @@ export async function createSynthesizer(options = {}) {
 export class Synthesizer {
   #core;
   #model;
-  #streams = new Set();
+  #streams = new Set();  // WeakRefs: an undisposed stream does not outlive its last reference
 
   constructor(core, model) {
     this.#core = core;
     this.#model = model;
+    // Streams share the C++ model, so freeing this handle never pulls it from under one.
+    collected.register(this, () => model.delete(), this);
     this.fps = model.fps;
     this.paramCount = model.paramCount;
     this.landmarkCount = model.landmarkCount;
@@ -150,7 +165,7 @@ export class Synthesizer {
     requirePcm(pcm, 'synthesize');
     requireRate(sampleRate, 'synthesize');
     if (init !== 'bc' && init !== 'hmm') fail(`synthesize: init must be 'bc' or 'hmm', got ${init}`);
-    requireInt(iterations, 'synthesize: iterations');
+    requireInt(iterations, 'synthesize: iterations', MAX_ITERATIONS);
     const r = model.synthesize(pcm, sampleRate, init, iterations);
     return { fps: this.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
   }
@@ -161,9 +176,13 @@ export class Synthesizer {
    */
   stream({ lookahead = DEFAULT_LOOKAHEAD, iterations = DEFAULT_STREAM_ITERATIONS } = {}) {
     const model = this.#live('stream');
-    const stream = new SynthStream(this.#core, model, requireInt(lookahead, 'stream: lookahead'),
-                                   requireInt(iterations, 'stream: iterations'), (s) => this.#streams.delete(s));
-    this.#streams.add(stream);
+    const streams = this.#streams;
+    let ref = null;
+    const stream = new SynthStream(this.#core, model, requireInt(lookahead, 'stream: lookahead', MAX_LOOKAHEAD),
+                                   requireInt(iterations, 'stream: iterations', MAX_ITERATIONS),
+                                   () => streams.delete(ref), this);
+    ref = typeof WeakRef === 'function' ? new WeakRef(stream) : { deref: () => stream };
+    streams.add(ref);
     return stream;
   }
 
@@ -179,8 +198,12 @@ export class Synthesizer {
 
   /** Frees the model and every stream made from it; later calls throw. */
   dispose() {
-    for (const s of [...this.#streams]) s.dispose();
-    this.#model?.delete();
+    for (const ref of [...this.#streams]) ref.deref()?.dispose();
+    this.#streams.clear();
+    if (this.#model) {
+      collected.unregister(this);
+      this.#model.delete();
+    }
     this.#model = null;
   }
 }
@@ -188,13 +211,15 @@ export class Synthesizer {
 export class SynthStream {
   #core;
   #model;
-  #stream = null;
+  #handle = { stream: null };  // the core stream; what the finalizer frees
   #sampleRate = null;
   #state = 'open';  // 'open' | 'flushed' | 'failed' | 'disposed'
   #failure = '';
   #onDispose;
+  #owner;  // the synthesiser, kept alive while this stream is
 
-  constructor(core, model, lookahead, iterations, onDispose) {
+  constructor(core, model, lookahead, iterations, onDispose, owner) {
+    this.#owner = owner;
     this.#core = core;
     this.#model = model;
     this.fps = model.fps;
@@ -206,6 +231,12 @@ export class SynthStream {
     const probe = new core.SynthStream(model, 16000, lookahead, iterations);
     this.latencyFrames = probe.latencyFrames;
     probe.delete();
+    const handle = this.#handle;
+    collected.register(this, () => {  // captures the handle and the callback, never `this`
+      handle.stream?.delete();
+      handle.stream = null;
+      onDispose();
+    }, this);
   }
 
   /**
@@ -251,25 +282,26 @@ export class SynthStream {
     requireRate(sampleRate, 'push');
     if (this.#sampleRate !== null && sampleRate !== this.#sampleRate)
       fail(`push: sample rate changed from ${this.#sampleRate} to ${sampleRate} Hz mid-stream; create a new stream`);
-    if (!this.#stream) {
-      this.#stream = new this.#core.SynthStream(this.#model, sampleRate, this.lookahead, this.iterations);
+    if (!this.#handle.stream) {
+      this.#handle.stream = new this.#core.SynthStream(this.#model, sampleRate, this.lookahead, this.iterations);
       this.#sampleRate = sampleRate;
     }
-    return this.#call(() => this.#stream.push(chunk));
+    return this.#call(() => this.#handle.stream.push(chunk));
   }
 
   /** Ends the stream: returns the frames still pending. Later pushes throw. */
   flush() {
     this.#check('flush');
-    const out = this.#stream ? this.#call(() => this.#stream.finish()) : [];
+    const out = this.#handle.stream ? this.#call(() => this.#handle.stream.finish()) : [];
     this.#state = 'flushed';
     return out;
   }
 
   dispose() {
     if (this.#state === 'disposed') return;
-    this.#stream?.delete();
-    this.#stream = null;
+    collected.unregister(this);
+    this.#handle.stream?.delete();
+    this.#handle.stream = null;
     this.#state = 'disposed';
     this.#onDispose(this);
   }

@@ -56,6 +56,12 @@ Image decodeImage(const uint8_t* data, size_t size) {
     return img;
 }
 
+bool imageSize(const uint8_t* data, size_t size, int& width, int& height) {
+    int channels = 0;
+    if (size > size_t(std::numeric_limits<int>::max())) return false;
+    return stbi_info_from_memory(data, int(size), &width, &height, &channels) != 0;
+}
+
 Image tile(const std::vector<Image>& images, int columns) {
     if (images.empty() || columns <= 0) throw std::invalid_argument("tile: no images or no columns");
     const int w = images[0].width, h = images[0].height;

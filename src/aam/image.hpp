@@ -23,6 +23,8 @@ void requireSize(const Image& img, int w, int h, const std::string& what);
 // PNG bytes of an image and back (stb); decode throws std::runtime_error on bad data.
 std::vector<uint8_t> encodePng(const Image& img);
 Image decodeImage(const uint8_t* data, size_t size);
+// The size an encoded image declares in its header, without decoding it; false if it is no image.
+bool imageSize(const uint8_t* data, size_t size, int& width, int& height);
 
 // Images laid out in a grid, row by row, `columns` wide (all the size of the first;
 // a last partial row is padded black)..

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "aam/quantise.hpp"
+#include "io/checked.hpp"
 
 namespace mp::aam {
 
@@ -154,46 +155,76 @@ void AamModel::save(io::Container& c, const std::string& prefix) const {
 }
 
 AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
-    const std::string versionKey = prefix + "version";
-    if (!c.hasMeta(versionKey)) throw io::FormatError("no AAM under '" + prefix + "' in this file");
-    if (c.metaNumber(versionKey) > kVersion)
-        throw io::FormatError("the AAM under '" + prefix + "' is version " + c.meta(versionKey) +
+    const io::Fields f(c, prefix);
+    if (!f.hasMeta("version")) throw io::FormatError("no AAM under '" + prefix + "' in this file");
+    if (f.real("version", 0, 1e9) > kVersion)
+        throw io::FormatError("the AAM under '" + prefix + "' is version " + f.text("version") +
                               ", newer than this build reads (" + std::to_string(kVersion) + ")");
-    const auto num = [&](const std::string& k) { return c.metaNumber(prefix + k); };
+    using io::Extent;
     Parts p;
-    p.frameWidth = int(num("frame_width"));
-    p.frameHeight = int(num("frame_height"));
-    p.shapeWeight = float(num("shape_weight"));
-    p.stats.shapeModes = int(num("shape_modes"));
-    p.stats.textureModes = int(num("texture_modes"));
-    p.stats.shapeVariance = num("shape_variance_kept");
-    p.stats.textureVariance = num("texture_variance_kept");
-    p.stats.combinedVariance = num("combined_variance_kept");
-    p.stats.trainingShapes = int(num("training_shapes"));
-    p.stats.trainingTextures = int(num("training_textures"));
-    const Eigen::VectorXf pose = c.vector(prefix + "reference_pose");
-    if (pose.size() != 4) throw io::FormatError(prefix + "reference_pose must hold 4 numbers");
+    p.frameWidth = int(f.integer("frame_width", 1, kMaxFrameSide));
+    p.frameHeight = int(f.integer("frame_height", 1, kMaxFrameSide));
+    p.shapeWeight = float(f.real("shape_weight", 1e-12, 1e12));
+    p.stats.shapeModes = int(f.integer("shape_modes", 0, kMaxParams));
+    p.stats.textureModes = int(f.integer("texture_modes", 0, kMaxParams));
+    p.stats.shapeVariance = f.real("shape_variance_kept", 0, 1);
+    p.stats.textureVariance = f.real("texture_variance_kept", 0, 1);
+    p.stats.combinedVariance = f.real("combined_variance_kept", 0, 1);
+    p.stats.trainingShapes = int(f.integer("training_shapes", 0, 1000000000));
+    p.stats.trainingTextures = int(f.integer("training_textures", 0, 1000000000));
+    const int textureWidth = int(f.integer("texture_width", 1, kMaxTextureSide));
+    const int textureHeight = int(f.integer("texture_height", 1, kMaxTextureSide));
+    const int64_t raster = io::checkedMul(textureWidth, textureHeight, "'" + f.full("texture_width") + "' x '" +
+                                                                           f.full("texture_height") + "'",
+                                          kMaxTexturePixels);
+
+    const Eigen::VectorXf pose = f.vector("reference_pose", Extent::exactly(4, "a, b, tx, ty"));
     p.referencePose = {pose[0], pose[1], pose[2], pose[3]};
-    p.meanShape = c.vector(prefix + "mean_shape");
-    p.shapeBasis = c.matrix(prefix + "shape_basis");
-    const std::vector<int32_t> tri = c.ints(prefix + "triangles");
-    if (tri.size() % 3) throw io::FormatError(prefix + "triangles is not a list of triples");
+    p.meanShape = f.vector("mean_shape", Extent::between(6, 2 * kMaxPoints));
+    const int64_t coords = p.meanShape.size();
+    if (coords % 2) f.fail("mean_shape", "has " + std::to_string(coords) + " values: expected x, y pairs");
+    const int points = int(coords / 2);
+    p.shapeBasis = f.matrix("shape_basis", Extent::exactly(coords, "the length of 'mean_shape'"),
+                            Extent::between(1, kMaxParams));
+    const int64_t P = p.shapeBasis.cols();
+    // The mesh, the raster and the texture, each checked against the others.
+    const std::vector<int32_t> tri = f.ints("triangles", Extent::between(1, kMaxTriangles), {3}, 0, points - 1);
     for (size_t i = 0; i < tri.size(); i += 3) p.triangles.push_back({tri[i], tri[i + 1], tri[i + 2]});
+    const Eigen::VectorXf frameShape =
+        f.vector("texture_frame_shape", Extent::exactly(coords, "the length of 'mean_shape'"));
+    io::checkedMul(raster, P, "the texture raster x the parameters (the renderer's basis textures)",
+                   kMaxTexturePixels * 16);
     try {
-        p.warp = PiecewiseAffineWarp(c.vector(prefix + "texture_frame_shape"), p.triangles,
-                                     int(num("texture_width")), int(num("texture_height")));
+        p.warp = PiecewiseAffineWarp(frameShape, p.triangles, textureWidth, textureHeight);
     } catch (const std::invalid_argument& e) {
         throw io::FormatError(std::string("bad AAM texture frame: ") + e.what());
     }
-    if (c.ints(prefix + "texture_pixels") != p.warp.pixels())
-        throw io::FormatError(prefix + "texture_pixels does not match the texture frame it was saved with");
-    p.meanTexture = c.vector(prefix + "mean_texture");
-    p.textureBasis = dequantiseColumns(c.array(prefix + "texture_basis"), c.vector(prefix + "texture_basis_scale"),
-                                       prefix + "texture_basis");
-    p.basisBits = c.array(prefix + "texture_basis").dtype == io::DType::I8 ? 8 : 16;
-    p.paramVariance = c.vector(prefix + "param_variance");
-    const auto& png = c.bytes(prefix + "background_png");
-    p.background = decodeImage(png.data(), png.size());
+    const int64_t pixels = p.warp.pixelCount();
+    if (f.ints("texture_pixels", Extent::exactly(pixels, "the pixels the mesh covers"), {}, 0, raster - 1) !=
+        p.warp.pixels())
+        f.fail("texture_pixels", "does not match the texture frame it was saved with");
+    const int64_t textureSize = 3 * pixels;
+    p.meanTexture = f.vector("mean_texture", Extent::exactly(textureSize, "3 x the texture pixels"));
+    const io::Array& basis =
+        f.array("texture_basis", {Extent::exactly(P, "the parameters"), Extent::exactly(textureSize, "3 x the texture pixels")});
+    p.textureBasis = dequantiseColumns(basis, f.vector("texture_basis_scale", Extent::exactly(P, "the parameters")),
+                                       f.full("texture_basis"));
+    p.basisBits = basis.dtype == io::DType::I8 ? 8 : 16;
+    p.paramVariance = f.vector("param_variance", Extent::exactly(P, "the parameters"));
+    if ((p.paramVariance.array() < 0).any()) f.fail("param_variance", "has a negative variance");
+    const io::Array& png = f.array("background_png", {Extent::between(1, int64_t(io::kMaxContainerBytes))});
+    if (png.dtype != io::DType::U8) f.fail("background_png", "is not u8 bytes");
+    // The image's size from its header, before it is decoded.
+    int bw = 0, bh = 0;
+    if (!imageSize(png.bytes.data(), png.bytes.size(), bw, bh)) f.fail("background_png", "is not an image");
+    if (bw != p.frameWidth || bh != p.frameHeight)
+        f.fail("background_png", "is " + std::to_string(bw) + "x" + std::to_string(bh) + ", the frame is " +
+                                     std::to_string(p.frameWidth) + "x" + std::to_string(p.frameHeight));
+    try {
+        p.background = decodeImage(png.bytes.data(), png.bytes.size());
+    } catch (const std::runtime_error& e) {
+        f.fail("background_png", e.what());
+    }
     try {
         return AamModel(std::move(p));
     } catch (const std::invalid_argument& e) {

@@ -8,6 +8,7 @@
 // reference pose) and a per-channel gain/offset of the lighting.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,13 @@ class AamModel {
 public:
     static constexpr const char* kKind = "aam";
     static constexpr uint32_t kVersion = 1;
+    // Bounds on a loaded AAM (a file outside them is refused).
+    static constexpr int kMaxFrameSide = 8192;
+    static constexpr int kMaxPoints = 4096;
+    static constexpr int kMaxParams = 1024;
+    static constexpr int kMaxTriangles = 8192;
+    static constexpr int kMaxTextureSide = 4096;
+    static constexpr int64_t kMaxTexturePixels = int64_t(1) << 22;  // texture raster, width x height
 
     struct Parts {
         int frameWidth = 0, frameHeight = 0;

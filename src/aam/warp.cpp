@@ -23,12 +23,25 @@ bool barycentric(const Shape& s, const Triangle& t, float x, float y, float l[3]
     return true;
 }
 
+// floor(v) as an int clamped to [lo, hi]; NaN gives lo. (A plain int cast of
+// a coordinate outside the int range is undefined.)
+int floorClamped(float v, int lo, int hi) {
+    if (!(v >= float(lo))) return lo;
+    if (v >= float(hi)) return hi;
+    return std::clamp(int(std::floor(v)), lo, hi);
+}
+int ceilClamped(float v, int lo, int hi) {
+    if (!(v >= float(lo))) return lo;
+    if (v >= float(hi)) return hi;
+    return std::clamp(int(std::ceil(v)), lo, hi);
+}
+
 bool inside(const float l[3]) { return l[0] >= -kInsideSlack && l[1] >= -kInsideSlack && l[2] >= -kInsideSlack; }
 
 // Bilinear sample of an RGB image at (x, y), clamped to the border.
 void bilinear(const Image& img, float x, float y, float out[3]) {
-    x = std::clamp(x, 0.f, float(img.width - 1));
-    y = std::clamp(y, 0.f, float(img.height - 1));
+    x = x == x ? std::clamp(x, 0.f, float(img.width - 1)) : 0.f;  // NaN: the corner
+    y = y == y ? std::clamp(y, 0.f, float(img.height - 1)) : 0.f;
     const int x0 = std::min(int(x), img.width - 2 < 0 ? 0 : img.width - 2);
     const int y0 = std::min(int(y), img.height - 2 < 0 ? 0 : img.height - 2);
     const int x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
@@ -56,11 +69,30 @@ Image warpBySimilarity(const Image& src, const Similarity& outToSrc) {
 PiecewiseAffineWarp::PiecewiseAffineWarp(Shape frameShape, std::vector<Triangle> triangles, int width, int height)
     : frameShape_(std::move(frameShape)), triangles_(std::move(triangles)), width_(width), height_(height) {
     if (width <= 0 || height <= 0) throw std::invalid_argument("PiecewiseAffineWarp: empty texture raster");
-    for (const auto& t : triangles_)
+    if (int64_t(width) * height > kMaxRasterPixels)
+        throw std::invalid_argument("PiecewiseAffineWarp: texture raster " + std::to_string(width) + "x" +
+                                    std::to_string(height) + " is larger than " + std::to_string(kMaxRasterPixels) +
+                                    " pixels");
+    if (!frameShape_.allFinite()) throw std::invalid_argument("PiecewiseAffineWarp: the mesh is not finite");
+    const int64_t points = frameShape_.size() / 2;
+    int64_t work = 0;  // pixel tests the rasterisation below will make
+    for (const auto& t : triangles_) {
         for (int v : t)
-            if (v < 0 || 2 * v + 1 >= frameShape_.size())
+            if (v < 0 || v >= points)
                 throw std::invalid_argument("PiecewiseAffineWarp: triangle refers to point " + std::to_string(v) +
-                                            " outside the shape");
+                                            " outside the shape of " + std::to_string(points));
+        float minX = 1e30f, maxX = -1e30f, minY = 1e30f, maxY = -1e30f;
+        for (int v : t) {
+            minX = std::min(minX, frameShape_[2 * v]), maxX = std::max(maxX, frameShape_[2 * v]);
+            minY = std::min(minY, frameShape_[2 * v + 1]), maxY = std::max(maxY, frameShape_[2 * v + 1]);
+        }
+        const int64_t w = ceilClamped(maxX, -1, width) - floorClamped(minX, -1, width) + 1;
+        const int64_t h = ceilClamped(maxY, -1, height) - floorClamped(minY, -1, height) + 1;
+        work += w * h;
+        if (work > kMaxRasterWork)
+            throw std::invalid_argument("PiecewiseAffineWarp: the triangles' bounding boxes cover more than " +
+                                        std::to_string(kMaxRasterWork) + " raster pixels in all");
+    }
     rasterIndex_.assign(size_t(width) * height, -1);
     for (size_t ti = 0; ti < triangles_.size(); ++ti) {
         const Triangle& t = triangles_[ti];
@@ -69,8 +101,10 @@ PiecewiseAffineWarp::PiecewiseAffineWarp(Shape frameShape, std::vector<Triangle>
             minX = std::min(minX, frameShape_[2 * v]), maxX = std::max(maxX, frameShape_[2 * v]);
             minY = std::min(minY, frameShape_[2 * v + 1]), maxY = std::max(maxY, frameShape_[2 * v + 1]);
         }
-        for (int y = std::max(0, int(std::floor(minY))); y <= std::min(height - 1, int(std::ceil(maxY))); ++y)
-            for (int x = std::max(0, int(std::floor(minX))); x <= std::min(width - 1, int(std::ceil(maxX))); ++x) {
+        const int y0 = floorClamped(minY, 0, height - 1), y1 = ceilClamped(maxY, -1, height - 1);
+        const int x0 = floorClamped(minX, 0, width - 1), x1 = ceilClamped(maxX, -1, width - 1);
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
                 float l[3];
                 if (rasterIndex_[size_t(y) * width + x] >= 0 || !barycentric(frameShape_, t, float(x), float(y), l) ||
                     !inside(l))
@@ -147,8 +181,8 @@ void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image
             minX = std::min(minX, shape[2 * v]), maxX = std::max(maxX, shape[2 * v]);
             minY = std::min(minY, shape[2 * v + 1]), maxY = std::max(maxY, shape[2 * v + 1]);
         }
-        const int y0 = std::max(0, int(std::floor(minY))), y1 = std::min(image.height - 1, int(std::ceil(maxY)));
-        const int x0 = std::max(0, int(std::floor(minX))), x1 = std::min(image.width - 1, int(std::ceil(maxX)));
+        const int y0 = floorClamped(minY, 0, image.height - 1), y1 = ceilClamped(maxY, -1, image.height - 1);
+        const int x0 = floorClamped(minX, 0, image.width - 1), x1 = ceilClamped(maxX, -1, image.width - 1);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
                 float l[3];
@@ -158,7 +192,8 @@ void PiecewiseAffineWarp::render(const float* texture, const Shape& shape, Image
                 const float u = l[0] * frameShape_[2 * t[0]] + l[1] * frameShape_[2 * t[1]] + l[2] * frameShape_[2 * t[2]];
                 const float v = l[0] * frameShape_[2 * t[0] + 1] + l[1] * frameShape_[2 * t[1] + 1] +
                                 l[2] * frameShape_[2 * t[2] + 1];
-                const int iu = int(std::floor(u)), iv = int(std::floor(v));
+                // Outside the raster (or not finite) falls back to its border: no pixel there.
+                const int iu = floorClamped(u, -2, width_), iv = floorClamped(v, -2, height_);
                 const float fu = u - iu, fv = v - iv;
                 float acc[3] = {0, 0, 0}, wsum = 0, alpha = 0;
                 for (int dy = 0; dy < 2; ++dy)

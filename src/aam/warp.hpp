@@ -3,6 +3,7 @@
 // drawn at texture resolution). Each triangle of the mesh maps affinely, so a
 // texture pixel keeps its triangle and barycentric coordinates for any shape:
 // they are computed once and sampling is a weighted sum of three vertices.
+#include <cstdint>
 #include <vector>
 
 #include "aam/delaunay.hpp"
@@ -42,6 +43,10 @@ public:
                 bool feather = false) const;
 
     static constexpr int kFeather = 3;
+    // Bounds on a mesh: the raster's pixels, and the pixel tests of rasterising
+    // every triangle's bounding box (overlapping triangles cost each time).
+    static constexpr int64_t kMaxRasterPixels = int64_t(1) << 24;
+    static constexpr int64_t kMaxRasterWork = int64_t(1) << 26;
 
 private:
     Shape frameShape_;

@@ -13,7 +13,7 @@
 #include "audio/pcm.hpp"
 #include "audio/resampler.hpp"
 #include "audio/sliding_buffer.hpp"
-#include "io/container.hpp"
+#include "io/checked.hpp"
 
 namespace mp::audio {
 namespace {
@@ -185,13 +185,18 @@ double MfccConfig::resolvedHighFreq() const { return highFreq > 0.0 ? highFreq :
 
 void MfccConfig::validate() const {
     validateSampleRate(sampleRate, "MfccConfig sampleRate");
+    // Upper bounds first: every length below is then a small int.
+    const std::string maxMs = std::to_string(int(kMaxFrameMs));
+    require(frameLengthMs <= kMaxFrameMs, "frameLengthMs must be at most " + maxMs);
+    require(frameShiftMs <= kMaxFrameMs, "frameShiftMs must be at most " + maxMs);
+    require(blockMs >= 0.0 && blockMs <= kMaxFrameMs, "blockMs must be in 0.." + maxMs);
     require(frameLengthMs > 0.0 && samplesOf(frameLengthMs, sampleRate) >= 2, "frameLengthMs too small");
     require(frameShiftMs > 0.0 && samplesOf(frameShiftMs, sampleRate) >= 1, "frameShiftMs too small");
     require(blockMs == 0.0 || samplesOf(blockMs, sampleRate) >= samplesOf(frameLengthMs, sampleRate),
             "blockMs must be 0 or at least frameLengthMs");
     require(std::isfinite(inputScale) && inputScale > 0.0f, "inputScale must be positive");
     require(preemphasis >= 0.0 && preemphasis < 1.0, "preemphasis must be in [0, 1)");
-    require(numMelBins >= 3, "numMelBins must be >= 3");
+    require(numMelBins >= 3 && numMelBins <= kMaxMelBins, "numMelBins must be in 3.." + std::to_string(kMaxMelBins));
     require(std::isfinite(lowFreq) && std::isfinite(highFreq) && lowFreq >= 0.0 && lowFreq < resolvedHighFreq() &&
                 resolvedHighFreq() <= 0.5 * sampleRate,
             "mel range lowFreq..highFreq must satisfy 0 <= low < high <= Nyquist");
@@ -205,7 +210,11 @@ void MfccConfig::validate() const {
     }
     require(energyFloor >= 0.0, "energyFloor must be >= 0");
     require(deltaOrder >= 0 && deltaOrder <= 2, "deltaOrder must be 0, 1 or 2");
-    require(deltaWindow >= 1, "deltaWindow must be >= 1");
+    require(deltaWindow >= 1 && deltaWindow <= kMaxDeltaWindow,
+            "deltaWindow must be in 1.." + std::to_string(kMaxDeltaWindow));
+    require(std::isfinite(lowFreq) && std::isfinite(highFreq) && std::isfinite(cepstralLifter) &&
+                std::isfinite(energyFloor) && std::isfinite(preemphasis),
+            "lowFreq, highFreq, cepstralLifter, energyFloor and preemphasis must be finite");
 }
 
 // Kaldi asserts the same: the inflection points l < h stay inside the mel range.
@@ -243,35 +252,38 @@ void MfccConfig::save(io::Container& c, const std::string& prefix) const {
 }
 
 MfccConfig MfccConfig::load(const io::Container& c, const std::string& prefix) {
-    const auto get = [&](const char* key) { return c.metaNumber(prefix + "/" + key); };
+    // Ranges first (a file value never reaches an int cast unchecked), then
+    // validate() for the relations between fields.
+    const io::Fields f(c, prefix + "/");
     MfccConfig m;
-    const auto optional = [&](const char* key, double fallback) {
-        return c.hasMeta(prefix + "/" + key) ? get(key) : fallback;
+    // Older files have no VTLN fields: the defaults (no warp) then.
+    const auto optional = [&](const char* key, double lo, double hi, double fallback) {
+        return f.hasMeta(key) ? f.real(key, lo, hi) : fallback;
     };
-    m.sampleRate = get("sample_rate");
-    m.frameLengthMs = get("frame_length_ms");
-    m.frameShiftMs = get("frame_shift_ms");
-    m.blockMs = get("block_ms");
-    m.inputScale = static_cast<float>(get("input_scale"));
-    m.removeDcOffset = get("remove_dc_offset") != 0.0;
-    m.preemphasis = get("preemphasis");
-    m.window = windowFromName(c.meta(prefix + "/window"));
-    m.roundToPowerOfTwo = get("round_to_power_of_two") != 0.0;
-    m.numMelBins = static_cast<int>(get("num_mel_bins"));
-    m.lowFreq = get("low_freq");
-    m.highFreq = get("high_freq");
-    m.vtlnWarp = optional("vtln_warp", m.vtlnWarp);
-    m.vtlnLow = optional("vtln_low", m.vtlnLow);
-    m.vtlnHigh = optional("vtln_high", m.vtlnHigh);
-    m.numCeps = static_cast<int>(get("num_ceps"));
-    m.cepstralLifter = get("cepstral_lifter");
-    m.useEnergy = get("use_energy") != 0.0;
-    m.rawEnergy = get("raw_energy") != 0.0;
-    m.energyFloor = get("energy_floor");
-    m.deltaOrder = static_cast<int>(get("delta_order"));
-    m.deltaWindow = static_cast<int>(get("delta_window"));
+    m.sampleRate = f.real("sample_rate", kMinSampleRate, kMaxSampleRate);
+    m.frameLengthMs = f.real("frame_length_ms", 0.0, kMaxFrameMs);
+    m.frameShiftMs = f.real("frame_shift_ms", 0.0, kMaxFrameMs);
+    m.blockMs = f.real("block_ms", 0.0, kMaxFrameMs);
+    m.inputScale = static_cast<float>(f.real("input_scale", 0.0, 1e9));
+    m.removeDcOffset = f.flag("remove_dc_offset");
+    m.preemphasis = f.real("preemphasis", 0.0, 1.0);
+    m.window = windowFromName(f.text("window"));
+    m.roundToPowerOfTwo = f.flag("round_to_power_of_two");
+    m.numMelBins = static_cast<int>(f.integer("num_mel_bins", 3, kMaxMelBins));
+    m.lowFreq = f.real("low_freq", 0.0, kMaxSampleRate);
+    m.highFreq = f.real("high_freq", -kMaxSampleRate, kMaxSampleRate);
+    m.vtlnWarp = optional("vtln_warp", 0.5, 2.0, m.vtlnWarp);
+    m.vtlnLow = optional("vtln_low", 0.0, kMaxSampleRate, m.vtlnLow);
+    m.vtlnHigh = optional("vtln_high", -kMaxSampleRate, kMaxSampleRate, m.vtlnHigh);
+    m.numCeps = static_cast<int>(f.integer("num_ceps", 1, kMaxMelBins));
+    m.cepstralLifter = f.real("cepstral_lifter", 0.0, 1e6);
+    m.useEnergy = f.flag("use_energy");
+    m.rawEnergy = f.flag("raw_energy");
+    m.energyFloor = f.real("energy_floor", 0.0, 1e30);
+    m.deltaOrder = static_cast<int>(f.integer("delta_order", 0, 2));
+    m.deltaWindow = static_cast<int>(f.integer("delta_window", 1, kMaxDeltaWindow));
     try {
-        if (c.hasMeta(prefix + "/output")) m.output = featureOutputFromName(c.meta(prefix + "/output"));
+        if (f.hasMeta("output")) m.output = featureOutputFromName(f.text("output"));
         m.validate();
     } catch (const std::invalid_argument& e) {
         throw io::FormatError(prefix + ": " + e.what());

@@ -59,6 +59,10 @@ const char* featureOutputName(FeatureOutput o);                 // "mfcc", "log_
 FeatureOutput featureOutputFromName(const std::string& name);  // throws std::invalid_argument
 
 struct MfccConfig {
+    // Bounds validate() holds every configuration to (a loaded file too).
+    static constexpr double kMaxFrameMs = 1000.0;  // frame length, shift, block
+    static constexpr int kMaxMelBins = 256;
+    static constexpr int kMaxDeltaWindow = 32;
     FeatureOutput output = FeatureOutput::Mfcc;
     double sampleRate = 16000.0;  // analysis rate; input is resampled to it
     double frameLengthMs = 25.0;

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "audio/meta_number.hpp"
-#include "io/container.hpp"
+#include "io/checked.hpp"
 
 namespace mp::audio {
 
@@ -43,11 +43,12 @@ void RunningCmvnParams::save(io::Container& c, const std::string& prefix) const 
 }
 
 RunningCmvnParams RunningCmvnParams::load(const io::Container& c, const std::string& prefix) {
+    const io::Fields f(c, prefix + "/");
     RunningCmvnParams p;
-    p.prior.mean = c.vector(prefix + "/prior_mean");
-    p.prior.var = c.vector(prefix + "/prior_var");
-    p.priorFrames = static_cast<float>(c.metaNumber(prefix + "/prior_frames"));
-    p.timeConstantFrames = static_cast<float>(c.metaNumber(prefix + "/time_constant_frames"));
+    p.prior.mean = f.vector("prior_mean", io::Extent::between(1, kMaxDim));
+    p.prior.var = f.vector("prior_var", io::Extent::exactly(p.prior.mean.size(), "the length of 'prior_mean'"));
+    p.priorFrames = static_cast<float>(f.real("prior_frames", 1e-6, 1e9));
+    p.timeConstantFrames = static_cast<float>(f.real("time_constant_frames", 1e-6, 1e9));
     try {
         p.validate();
     } catch (const std::invalid_argument& e) {

@@ -37,6 +37,7 @@ struct CmvnStats {
 void normalizeUtterance(Eigen::MatrixXf& features);
 
 struct RunningCmvnParams {
+    static constexpr int kMaxDim = 4096;  // coefficients of a loaded prior
     CmvnStats prior;
     float priorFrames = 50.0f;
     float timeConstantFrames = 100.0f;

@@ -15,12 +15,22 @@ constexpr double kMaxSampleRate = 96000.0;
 // `what` names the source in the message (e.g. a file path).
 void validateSampleRate(double rate, const char* what = "audio");
 
-// Throws std::invalid_argument naming the first NaN or infinite sample.
-// `offset` is added to the reported index (position within the whole stream).
+// Float PCM is in [-1, 1]; a little over is clipping, far over (beyond this)
+// is a format mistake (integer samples passed as floats) that would overflow
+// the analysis, so it is refused.
+constexpr float kMaxSampleMagnitude = 16.0f;
+
+// Throws std::invalid_argument naming the first NaN, infinite or far
+// out-of-range (|x| > kMaxSampleMagnitude) sample. `offset` is added to the
+// reported index (position within the whole stream).
 void validateFinite(const float* samples, size_t n, size_t offset = 0);
 
 // Averages the channels of interleaved PCM (frames x channels) into mono.
 // Throws std::invalid_argument if channels < 1 or the samples are not finite.
 std::vector<float> downmixToMono(const float* interleaved, size_t frames, int channels);
+// The same, appended to `mono` (so a long file can be read in blocks and held
+// once); `offset` numbers the first frame in messages.
+void downmixAppend(const float* interleaved, size_t frames, int channels, std::vector<float>& mono,
+                   size_t offset = 0);
 
 }  // namespace mp::audio

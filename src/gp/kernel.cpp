@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/container.hpp"
+#include "io/checked.hpp"
 
 namespace mp::gp {
 
@@ -25,7 +25,8 @@ void requirePositive(double v, const char* what) {
 }  // namespace
 
 void Kernel::checkDim(int inputDim) {
-    if (inputDim <= 0) throw std::invalid_argument("Kernel: input dimension must be positive");
+    if (inputDim <= 0 || inputDim > kMaxInputDim)
+        throw std::invalid_argument("Kernel: input dimension must be in 1.." + std::to_string(kMaxInputDim));
     if (inputDim_ != 0 && inputDim_ != inputDim)
         throw std::invalid_argument("Kernel: terms disagree on the input dimension");
     inputDim_ = inputDim;
@@ -336,24 +337,32 @@ void Kernel::save(io::Container& c, const std::string& prefix) const {
 }
 
 Kernel Kernel::load(const io::Container& c, const std::string& prefix) {
-    const std::vector<int32_t> types = c.ints(prefix + "types");
-    const std::vector<int32_t> ard = c.ints(prefix + "ard");
-    const std::vector<int32_t> dim = c.ints(prefix + "input_dim");
-    if (types.size() != ard.size() || dim.size() != 1)
-        throw io::FormatError("kernel '" + prefix + "': inconsistent term arrays");
+    const io::Fields f(c, prefix);
+    const std::vector<int32_t> types = f.ints("types", io::Extent::between(1, kMaxTerms), {}, 0, 3);
+    const std::vector<int32_t> ard = f.ints("ard", io::Extent::exactly(int64_t(types.size()), "one per term of 'types'"), {}, 0, 1);
+    const int dim = int(f.intScalar("input_dim", 1, kMaxInputDim));
+    // The parameter count follows from the terms; checked before any is built.
+    int64_t expected = 0;
+    for (size_t i = 0; i < types.size(); ++i) {
+        const auto type = static_cast<KernelTermType>(types[i]);
+        expected += type == KernelTermType::Rbf      ? 1 + (ard[i] ? dim : 1)
+                    : type == KernelTermType::Linear ? (ard[i] ? dim : 1)
+                                                     : 1;
+    }
+    const Eigen::VectorXf p = f.vector("log_params", io::Extent::exactly(expected, "from 'types', 'ard' and 'input_dim'"));
+    for (Eigen::Index i = 0; i < p.size(); ++i)
+        if (std::abs(p[i]) > kMaxLogParam)
+            f.fail("log_params", "element " + std::to_string(i) + " is " + std::to_string(p[i]) + ", outside -" +
+                                     std::to_string(int(kMaxLogParam)) + ".." + std::to_string(int(kMaxLogParam)));
     Kernel k;
     for (size_t i = 0; i < types.size(); ++i) {
-        switch (types[i]) {
-            case static_cast<int32_t>(KernelTermType::Rbf): k.addRbf(dim[0], ard[i] != 0); break;
-            case static_cast<int32_t>(KernelTermType::Linear): k.addLinear(dim[0], ard[i] != 0); break;
-            case static_cast<int32_t>(KernelTermType::Bias): k.addBias(1.0); break;
-            case static_cast<int32_t>(KernelTermType::White): k.addWhite(1.0); break;
-            default: throw io::FormatError("kernel '" + prefix + "': unknown term type " + std::to_string(types[i]));
+        switch (static_cast<KernelTermType>(types[i])) {
+            case KernelTermType::Rbf: k.addRbf(dim, ard[i] != 0); break;
+            case KernelTermType::Linear: k.addLinear(dim, ard[i] != 0); break;
+            case KernelTermType::Bias: k.addBias(1.0); break;
+            case KernelTermType::White: k.addWhite(1.0); break;
         }
     }
-    const Eigen::VectorXf p = c.vector(prefix + "log_params");
-    if (p.size() != k.numParams())
-        throw io::FormatError("kernel '" + prefix + "': log_params has the wrong length");
     k.setParams(p.cast<double>());
     return k;
 }

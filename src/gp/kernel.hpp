@@ -23,6 +23,11 @@ enum class KernelTermType { Rbf, Linear, Bias, White };
 
 class Kernel {
 public:
+    // Bounds on what a kernel may be (a loaded file is held to them).
+    static constexpr int kMaxInputDim = 1024;
+    static constexpr int kMaxTerms = 16;
+    static constexpr double kMaxLogParam = 40.0;  // |log hyperparameter|: exp(40) ~ 2e17
+
     // Builders (inputDim must agree across terms). Variances and inverse
     // squared widths are given in natural units; stored as logs.
     Kernel& addRbf(int inputDim, bool ard, double variance = 1.0, double inverseWidth = 1.0);

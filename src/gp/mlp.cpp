@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "common/random.hpp"
-#include "io/container.hpp"
+#include "io/checked.hpp"
 
 namespace mp::gp {
 
@@ -94,13 +94,17 @@ void Mlp::save(io::Container& c, const std::string& prefix) const {
 }
 
 Mlp Mlp::load(const io::Container& c, const std::string& prefix) {
+    const io::Fields f(c, prefix);
+    const Eigen::MatrixXf w1 = f.matrix("w1", io::Extent::between(1, kMaxUnits), io::Extent::between(1, kMaxUnits));
+    const Eigen::VectorXf b1 = f.vector("b1", io::Extent::exactly(w1.cols(), "the columns of 'w1'"));
+    const Eigen::MatrixXf w2 =
+        f.matrix("w2", io::Extent::exactly(w1.cols(), "the columns of 'w1'"), io::Extent::between(1, kMaxUnits));
+    const Eigen::VectorXf b2 = f.vector("b2", io::Extent::exactly(w2.cols(), "the columns of 'w2'"));
     Mlp m;
-    m.W1 = c.matrix(prefix + "w1").cast<double>();
-    m.b1 = c.vector(prefix + "b1").cast<double>().transpose();
-    m.W2 = c.matrix(prefix + "w2").cast<double>();
-    m.b2 = c.vector(prefix + "b2").cast<double>().transpose();
-    if (m.b1.size() != m.W1.cols() || m.W2.rows() != m.W1.cols() || m.b2.size() != m.W2.cols())
-        throw io::FormatError("MLP '" + prefix + "': inconsistent layer sizes");
+    m.W1 = w1.cast<double>();
+    m.b1 = b1.cast<double>().transpose();
+    m.W2 = w2.cast<double>();
+    m.b2 = b2.cast<double>().transpose();
     return m;
 }
 

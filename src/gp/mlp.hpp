@@ -16,6 +16,7 @@ namespace mp::gp {
 
 class Mlp {
 public:
+    static constexpr int kMaxUnits = 1 << 14;  // inputs, hidden units or outputs of a loaded MLP
     Mlp() = default;
     Mlp(int inputs, int hidden, int outputs);
 

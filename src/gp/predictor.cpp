@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "io/container.hpp"
+#include "io/checked.hpp"
 
 namespace mp::gp {
 
@@ -34,18 +34,25 @@ void GpPredictor::save(io::Container& c, const std::string& prefix) const {
 }
 
 GpPredictor GpPredictor::load(const io::Container& c, const std::string& prefix) {
+    const io::Fields f(c, prefix);
     GpPredictor p;
     p.kernel = Kernel::load(c, prefix + "kernel/");
-    p.support = c.matrix(prefix + "support").cast<double>();
-    p.alpha = c.matrix(prefix + "alpha").cast<double>();
-    p.varMat = c.matrix(prefix + "var_mat").cast<double>();
-    const Eigen::VectorXf noise = c.vector(prefix + "noise_var");
-    p.offset = c.vector(prefix + "offset").cast<double>().transpose();
-    const Eigen::Index M = p.support.rows();
-    if (noise.size() != 1 || !(noise[0] > 0.0f) || p.alpha.rows() != M || p.varMat.rows() != M ||
-        p.varMat.cols() != M || p.offset.size() != p.alpha.cols() || p.support.cols() != p.kernel.inputDim())
-        throw io::FormatError("GP predictor '" + prefix + "': inconsistent arrays");
+    const int q = p.kernel.inputDim();
+    const Eigen::MatrixXf support = f.matrix("support", io::Extent::between(1, kMaxSupport),
+                                             io::Extent::exactly(q, "the kernel's input_dim"));
+    const int64_t M = support.rows();
+    const Eigen::MatrixXf alpha = f.matrix("alpha", io::Extent::exactly(M, "one row per support point"),
+                                           io::Extent::between(1, kMaxOutputDim));
+    const Eigen::MatrixXf varMat = f.matrix("var_mat", io::Extent::exactly(M, "support points"),
+                                            io::Extent::exactly(M, "support points"));
+    const Eigen::VectorXf noise = f.vector("noise_var", io::Extent::exactly(1));
+    if (!(noise[0] >= 1e-30f)) f.fail("noise_var", "is " + std::to_string(noise[0]) + ": it must be positive");
+    const Eigen::VectorXf offset = f.vector("offset", io::Extent::exactly(alpha.cols(), "the columns of 'alpha'"));
+    p.support = support.cast<double>();
+    p.alpha = alpha.cast<double>();
+    p.varMat = varMat.cast<double>();
     p.noiseVar = noise[0];
+    p.offset = offset.cast<double>().transpose();
     return p;
 }
 

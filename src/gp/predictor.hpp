@@ -16,6 +16,9 @@ class Container;
 namespace mp::gp {
 
 struct GpPredictor {
+    // Bounds on a loaded predictor: support points (var_mat is M x M) and outputs.
+    static constexpr int kMaxSupport = 4096;
+    static constexpr int kMaxOutputDim = 4096;
     Kernel kernel;
     Mat support;                 // S, M x q
     Mat alpha;                   // M x D

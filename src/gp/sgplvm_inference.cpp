@@ -1,11 +1,12 @@
 #include "gp/sgplvm_inference.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/random.hpp"
 #include "gp/sgplvm.hpp"
-#include "io/container.hpp"
+#include "io/checked.hpp"
 #include "stats/hmm.hpp"
 
 namespace mp::gp {
@@ -50,6 +51,20 @@ void SgplvmInference::prepare() {
     stateAudioMean_.resize(K, audioDim());
     stateAudioVar_.resize(K);
     for (Eigen::Index j = 0; j < K; ++j) stateAudioVar_[j] = gpPredict(audio_, states_.row(j), stateAudioMean_.row(j), wsAudio_);
+    // Finite parameters can still overflow (a huge variance times a huge
+    // weight): the predictions at the model's own states must be finite.
+    if (!stateAudioMean_.allFinite() || !stateAudioVar_.allFinite())
+        throw io::FormatError("SGPLVM: the audio GP predicts non-finite values at the model's own states");
+    {
+        Eigen::RowVectorXd z(visualDim());
+        for (Eigen::Index j = 0; j < K; ++j) {
+            const double var = gpPredict(visual_, states_.row(j), z, wsVisual_);
+            if (!z.allFinite() || !std::isfinite(var) ||
+                !(z.array().abs() < double(std::numeric_limits<float>::max())).all())
+                throw io::FormatError("SGPLVM: the visual GP predicts non-finite values at the model's own state " +
+                                      std::to_string(j));
+        }
+    }
     logTrans_ = Mat::Zero(K, K);
     if (!hasDynamics_) return;
     wsDyn_.resize(dyn_);
@@ -61,6 +76,8 @@ void SgplvmInference::prepare() {
                             0.5 / var * (states_.rowwise() - rowScratch_).rowwise().squaredNorm().array())
                                .transpose();
     }
+    if (!logTrans_.allFinite())
+        throw io::FormatError("SGPLVM: the dynamics GP gives non-finite transitions between the model's states");
 }
 
 void SgplvmInference::checkRows(const Mat& X, const Mat& Ystar) const {
@@ -148,9 +165,9 @@ void SgplvmInference::save(io::Container& c, const std::string& prefix) const {
 }
 
 SgplvmInference SgplvmInference::load(const io::Container& c, const std::string& prefix) {
-    const std::vector<int32_t> shape = c.ints(prefix + "shape");
-    if (shape.size() != 3 || shape[0] < 0 || shape[1] < 0)
-        throw io::FormatError("SGPLVM '" + prefix + "': bad shape array");
+    const io::Fields f(c, prefix);
+    const std::vector<int32_t> shape = f.ints("shape", io::Extent::exactly(3, "past, future, dynamics"), {}, 0, kMaxContext);
+    if (shape[2] > 1) f.fail("shape", "element 2 (dynamics) is " + std::to_string(shape[2]) + ", expected 0 or 1");
     SgplvmInference inf;
     inf.past_ = shape[0];
     inf.future_ = shape[1];
@@ -164,13 +181,15 @@ SgplvmInference SgplvmInference::load(const io::Container& c, const std::string&
         inf.dyn_ = GpPredictor::load(c, prefix + "dynamics/");
         if (inf.dyn_.inputDim() != q || inf.dyn_.outputDim() != q) throw fail("dynamics GP is not q -> q");
     }
-    if (c.has(prefix + "mlp/w1")) {
+    if (f.has("mlp/w1")) {
         inf.mlp_ = Mlp::load(c, prefix + "mlp/");
-        if (inf.mlp_.outputs() != q || inf.mlp_.inputs() != inf.windowFrames() * inf.audioDim())
+        const int64_t window = io::checkedMul(inf.windowFrames(), inf.audioDim(), "back-constraint window");
+        if (inf.mlp_.outputs() != q || inf.mlp_.inputs() != window)
             throw fail("back-constraint sizes do not match the window and latent dimension");
     }
-    inf.states_ = c.matrix(prefix + "states").cast<double>();
-    if (inf.states_.cols() != q || inf.states_.rows() == 0) throw fail("states have the wrong shape");
+    const Eigen::MatrixXf states =
+        f.matrix("states", io::Extent::between(1, kMaxStates), io::Extent::exactly(q, "the latent dimension"));
+    inf.states_ = states.cast<double>();
     inf.prepare();
     return inf;
 }

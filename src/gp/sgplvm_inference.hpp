@@ -21,6 +21,9 @@ struct SgplvmModel;
 
 class SgplvmInference {
 public:
+    // Bounds on a loaded model: frames of audio context each side, Viterbi states (K x K transitions).
+    static constexpr int kMaxContext = 64;
+    static constexpr int kMaxStates = 2048;
     // numStates training latent points (a seeded random subset) become the
     // Viterbi states.
     static SgplvmInference fromModel(const SgplvmModel& model, int numStates = 300);

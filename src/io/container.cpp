@@ -76,6 +76,7 @@ public:
         take(pad, "padding");
     }
     bool atEnd() const { return pos_ == n_; }
+    uint64_t remaining() const { return n_ - pos_; }
 
 private:
     const uint8_t* p_;
@@ -322,7 +323,11 @@ Container Container::parse(const uint8_t* data, size_t size) {
         if (nbytes != count * dtypeSize(a.dtype))
             throw FormatError("array '" + name + "': byte count does not match its shape");
         r.skipPad8();
-        const uint8_t* p = r.take(nbytes, "array data");
+        // Compared as 64-bit before any narrowing to size_t (32 bits in WASM).
+        if (nbytes > r.remaining())
+            throw FormatError("file is truncated or corrupt: array '" + name + "' claims " + std::to_string(nbytes) +
+                              " bytes, " + std::to_string(r.remaining()) + " remain");
+        const uint8_t* p = r.take(size_t(nbytes), "array data");
         a.bytes.assign(p, p + nbytes);
         c.arrays_[name] = std::move(a);
     }
@@ -335,8 +340,30 @@ void Container::save(const std::string& path) const {
     writeFileAtomic(path, bytes.data(), bytes.size());
 }
 
+std::vector<uint8_t> readContainerFile(const std::string& path, uint64_t maxBytes) {
+    // The header first: a file that is not a container (or /dev/zero) is
+    // refused before more than 32 bytes are read, and the payload size it
+    // declares is checked against the limit before anything is allocated.
+    std::vector<uint8_t> bytes = readFilePrefix(path, kHeaderSize);
+    const auto fail = [&](const std::string& why) { return FormatError(path + ": " + why); };
+    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) != 0)
+        throw fail("not a mouthpiece file (wrong magic bytes)");
+    if (bytes.size() == kHeaderSize && crc32(bytes.data(), 28) == [&] {
+            uint32_t v;
+            std::memcpy(&v, bytes.data() + 28, 4);
+            return v;
+        }()) {
+        uint64_t payload;
+        std::memcpy(&payload, bytes.data() + 16, 8);
+        if (maxBytes < kHeaderSize || payload > maxBytes - kHeaderSize)
+            throw fail("its header declares " + std::to_string(payload) + " payload bytes, more than the " +
+                       std::to_string(maxBytes >> 20) + " MiB a loader reads");
+    }
+    return readFile(path, maxBytes);
+}
+
 Container Container::load(const std::string& path) {
-    const auto bytes = readFile(path);
+    const auto bytes = readContainerFile(path);
     try {
         return parse(bytes.data(), bytes.size());
     } catch (const FormatError& e) {

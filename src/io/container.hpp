@@ -13,6 +13,9 @@
 
 namespace mp::io {
 
+// The most a loader reads of one file (Container::load, readContainerFile).
+constexpr uint64_t kMaxContainerBytes = uint64_t(256) << 20;
+
 enum class DType : uint8_t { U8 = 1, I8 = 2, I16 = 3, I32 = 4, F32 = 5, F64 = 6 };
 size_t dtypeSize(DType t);
 const char* dtypeName(DType t);
@@ -56,6 +59,8 @@ public:
     void putInts(const std::string& name, const std::vector<int32_t>& v, std::vector<uint64_t> shape = {});
     void putBytes(const std::string& name, const std::vector<uint8_t>& v);
     bool has(const std::string& name) const { return arrays_.count(name) != 0; }
+    void erase(const std::string& name) { arrays_.erase(name); }
+    void eraseMeta(const std::string& key) { meta_.erase(key); }
     const Array& array(const std::string& name) const;  // throws FormatError if absent
     const std::map<std::string, Array>& arrays() const { return arrays_; }
 
@@ -69,11 +74,18 @@ public:
     std::vector<uint8_t> serialize() const;
     static Container parse(const uint8_t* data, size_t size);
     void save(const std::string& path) const;  // atomic
+    // Reads at most kMaxContainerBytes of the file (see readContainerFile).
     static Container load(const std::string& path);
 
 private:
     std::map<std::string, std::string> meta_;
     std::map<std::string, Array> arrays_;
 };
+
+// The bytes of a container file, refused (FormatError naming the path) as
+// soon as its header shows it is not a container or declares a payload past
+// `maxBytes`, or when the file is longer than that: a loader never reads
+// more than `maxBytes` whatever the file is (/dev/zero included).
+std::vector<uint8_t> readContainerFile(const std::string& path, uint64_t maxBytes = kMaxContainerBytes);
 
 }  // namespace mp::io

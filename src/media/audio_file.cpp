@@ -39,15 +39,26 @@ bool isSndfileFormat(const std::string& ext) {
     return false;
 }
 
-// Down-mixes and validates; the rate check comes first so its message wins.
-AudioData finish(const std::string& path, const std::vector<float>& interleaved, double rate, int channels) {
+// The rate check comes first so its message wins.
+AudioData start(const std::string& path, double rate, int channels) {
     try {
         audio::validateSampleRate(rate, path.c_str());
-        AudioData a;
-        a.samples = audio::downmixToMono(interleaved.data(), interleaved.size() / channels, channels);
-        a.sampleRate = rate;
-        a.channels = channels;
-        return a;
+    } catch (const std::invalid_argument& e) {
+        throw fail(path, e.what());
+    }
+    AudioData a;
+    a.sampleRate = rate;
+    a.channels = channels;
+    return a;
+}
+
+// Interleaved blocks are down-mixed as they arrive: the decoded audio is
+// held once, as mono (a 30-minute stereo file is not held three times).
+constexpr size_t kBlockFrames = 1 << 15;
+
+void appendBlock(const std::string& path, AudioData& a, const float* interleaved, size_t frames) {
+    try {
+        audio::downmixAppend(interleaved, frames, a.channels, a.samples, a.samples.size());
     } catch (const std::invalid_argument& e) {
         throw fail(path, e.what());
     }
@@ -58,12 +69,17 @@ AudioData readWithSndfile(const std::string& path) {
     SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
     if (!f) throw fail(path, std::string("not a valid audio file (libsndfile: ") + sf_strerror(nullptr) + ")");
     std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> closer(f, sf_close);
-    if (info.channels < 1) throw fail(path, "the file declares no channels");
-    std::vector<float> interleaved(static_cast<size_t>(info.frames) * info.channels);
-    const sf_count_t got = sf_readf_float(f, interleaved.data(), info.frames);
-    if (got < 0) throw fail(path, sf_strerror(f));
-    interleaved.resize(static_cast<size_t>(got) * info.channels);
-    return finish(path, interleaved, info.samplerate, info.channels);
+    if (info.channels < 1 || info.channels > 1024) throw fail(path, "the file declares no channels or too many");
+    AudioData a = start(path, info.samplerate, info.channels);
+    if (info.frames > 0) a.samples.reserve(size_t(info.frames));
+    std::vector<float> block(kBlockFrames * size_t(info.channels));
+    for (;;) {
+        const sf_count_t got = sf_readf_float(f, block.data(), sf_count_t(kBlockFrames));
+        if (got < 0) throw fail(path, sf_strerror(f));
+        if (got == 0) break;
+        appendBlock(path, a, block.data(), size_t(got));
+    }
+    return a;
 }
 
 // The last few non-empty lines of a tool's error output, on one line.
@@ -115,15 +131,21 @@ AudioData readWithFfmpeg(const std::string& path) {
     } catch (const std::invalid_argument& e) {
         throw fail(path, e.what());
     }
-    const ToolRun pcm =
-        run({"ffmpeg", "-nostdin", "-v", "error", "-i", input, "-map", "0:a:0", "-vn", "-f", "f32le", "-acodec",
-             "pcm_f32le", "-"});
-    if (pcm.status != 0) throw fail(path, "ffmpeg failed to decode the audio: " + summarize(pcm.errors));
+    AudioData a = start(path, rate, channels);
+    Subprocess ffmpeg({"ffmpeg", "-nostdin", "-v", "error", "-i", input, "-map", "0:a:0", "-vn", "-f", "f32le",
+                       "-acodec", "pcm_f32le", "-"});
     const size_t frameBytes = sizeof(float) * static_cast<size_t>(channels);
-    if (pcm.out.size() < frameBytes) throw fail(path, "its audio track is empty");
-    std::vector<float> interleaved(pcm.out.size() / frameBytes * channels);
-    std::memcpy(interleaved.data(), pcm.out.data(), interleaved.size() * sizeof(float));
-    return finish(path, interleaved, rate, channels);
+    std::vector<float> block(kBlockFrames * size_t(channels));
+    for (;;) {
+        const size_t got = ffmpeg.read(block.data(), block.size() * sizeof(float));
+        if (got / frameBytes) appendBlock(path, a, block.data(), got / frameBytes);
+        if (got < block.size() * sizeof(float)) break;  // end of stream
+    }
+    const int status = ffmpeg.wait();
+    if (status != 0) throw fail(path, "ffmpeg failed to decode the audio: " + summarize(ffmpeg.errorText()));
+    if (a.samples.empty()) throw fail(path, "its audio track is empty");
+    a.samples.shrink_to_fit();
+    return a;
 }
 
 }  // namespace

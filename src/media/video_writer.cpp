@@ -16,10 +16,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     std::vector<std::string> argv = {"ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24",
                                      "-s", std::to_string(width) + "x" + std::to_string(height), "-r",
                                      std::to_string(fps), "-i", "pipe:0"};
-    if (!audioPath.empty()) argv.insert(argv.end(), {"-i", audioPath, "-map", "0:v:0", "-map", "1:a:0", "-c:a", "aac",
+    // "file:" on every path: ffmpeg would otherwise read "a:b.mp4" as protocol "a"
+    // (and "concat:/x.wav" as another file's contents).
+    if (!audioPath.empty()) argv.insert(argv.end(), {"-i", "file:" + audioPath, "-map", "0:v:0", "-map", "1:a:0", "-c:a", "aac",
                                                      "-b:a", "128k", "-shortest"});
     argv.insert(argv.end(), {"-c:v", "libx264", "-preset", "medium", "-crf", "18", "-pix_fmt", "yuv420p",
-                             "-movflags", "+faststart", path});
+                             "-movflags", "+faststart", "file:" + path});
     ffmpeg_ = std::make_unique<Subprocess>(argv, Subprocess::Pipe::Stdin);
 }
 

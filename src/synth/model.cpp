@@ -45,7 +45,7 @@ Model Model::load(const io::Container& c) {
 }
 
 Model Model::load(const std::string& path) {
-    const auto bytes = io::readFile(path);
+    const auto bytes = io::readContainerFile(path);  // at most io::kMaxContainerBytes
     try {
         return fromBytes(bytes.data(), bytes.size());
     } catch (const io::FormatError& e) {

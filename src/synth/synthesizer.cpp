@@ -1,6 +1,7 @@
 #include "synth/synthesizer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -21,6 +22,13 @@ float LatentDecoder::decode(const gp::ConstRowRef& x, float* params, float* land
     const double var = model_.sgplvm.predictVisual(x, z_, true);
     for (Eigen::Index i = 0; i < z_.size(); ++i) params[i] = static_cast<float>(z_[i]);
     model_.aam.shapeFromParams(params, landmarks);
+    // A model whose numbers are in range can still overflow for some audio:
+    // an error, never a silent NaN frame.
+    bool finite = std::isfinite(static_cast<float>(var));
+    for (Eigen::Index i = 0; i < z_.size(); ++i) finite = finite && std::isfinite(params[i]);
+    for (int i = 0; i < 2 * model_.landmarkCount(); ++i) finite = finite && std::isfinite(landmarks[i]);
+    if (!finite)
+        throw std::runtime_error("synthesis produced non-finite values: the model's numbers are out of range for this audio");
     return static_cast<float>(var);
 }
 

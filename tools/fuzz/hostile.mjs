@@ -1,0 +1,94 @@
+#!/usr/bin/env node
+// The hostile model files of issue 15, made from the shipped model: each is
+// one edit an attacker could make, re-sealed with valid checksums. They are
+// regression tests (tests/js/hostile.test.mjs loads each natively, under
+// AddressSanitizer when that build exists, and in WASM; the fuzz driver
+// replays them), made here rather than committed as binaries.
+//
+//   node tools/fuzz/hostile.mjs [OUT_DIR] [MODEL]   writes OUT_DIR/<name>.mpm
+//
+// Each entry: name, what it reproduces, the field the refusal must name.
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { readContainer, setValues, values, writeContainer } from './container.mjs';
+
+const repoRoot = fileURLToPath(new URL('../..', import.meta.url));
+export const shippedModel = path.join(repoRoot, 'models', 'grid-s1.mpm');
+
+function edit(bytes, change) {
+  const c = readContainer(bytes);
+  change(c);
+  return writeContainer(c);
+}
+const setArray = (name, change) => (c) => {
+  const a = c.arrays.get(name);
+  const v = values(a);
+  change(v);
+  setValues(a, v);
+};
+
+export const HOSTILE = [
+  { name: 'input-dim-int-max', field: 'gp/visual/kernel/input_dim',
+    what: 'input_dim 2147483647 overflowed 1 + inputDim in Kernel::addRbf (SIGSEGV)',
+    change: setArray('gp/visual/kernel/input_dim', (v) => { v[0] = 2147483647; }) },
+  { name: 'input-dim-bit-flip', field: 'gp/audio/kernel/input_dim',
+    what: 'one bit flipped in input_dim (8 -> 2^30 + 8): grew to 16.9 GB',
+    change: setArray('gp/audio/kernel/input_dim', (v) => { v[0] ^= 1 << 30; }) },
+  { name: 'triangle-index-2^30', field: 'aam/triangles',
+    what: 'a triangle index of 2^30 overflowed 2*v+1 past the bounds check in warp.cpp (heap-buffer-overflow)',
+    change: setArray('aam/triangles', (v) => { v[7] = 2 ** 30; }) },
+  { name: 'triangle-index-bit-flip', field: 'aam/triangles',
+    what: 'one bit flipped in a triangle index (v | 2^30)',
+    change: setArray('aam/triangles', (v) => { v[100] |= 1 << 30; }) },
+  { name: 'texture-width-65999998', field: 'aam/texture_width',
+    what: 'texture_width 65999998 overflowed a 32-bit width*height in WASM (memory access out of bounds, 1.75 GB kept)',
+    change: (c) => c.meta.set('aam/texture_width', '65999998') },
+  { name: 'texture-20000x20000', field: 'aam/texture_',
+    what: 'a 20000x20000 texture cost 2.3 GB and 3 s before it was refused',
+    change: (c) => { c.meta.set('aam/texture_width', '20000'); c.meta.set('aam/texture_height', '20000'); } },
+  { name: 'mean-shape-more-points', field: 'aam/texture_frame_shape',
+    what: 'mean_shape with more points than the texture frame shape: appearance() returned heap garbage',
+    change: (c) => {
+      const mean = c.arrays.get('aam/mean_shape');
+      const m = values(mean);
+      setValues(mean, [...m, ...m.subarray(0, 4)]);
+      mean.shape = [m.length + 4];
+      const basis = c.arrays.get('aam/shape_basis');
+      const b = values(basis);
+      const cols = basis.shape[1];
+      setValues(basis, [...b, ...b.subarray(0, 4 * cols)]);
+      basis.shape = [basis.shape[0] + 4, cols];
+    } },
+  { name: 'num-mel-bins-1e9', field: 'mfcc/num_mel_bins',
+    what: 'num_mel_bins 1e9 asked for 32 GB',
+    change: (c) => c.meta.set('mfcc/num_mel_bins', '1000000000') },
+  { name: 'delta-window-int-max', field: 'mfcc/delta_window',
+    what: 'delta_window 2147483647 took 13 s for 6 s of audio, and again at every stream()',
+    change: (c) => c.meta.set('mfcc/delta_window', '2147483647') },
+  { name: 'nan-visual-alpha', field: 'gp/visual/alpha',
+    what: 'a NaN in gp/visual/alpha: synthesis exited 0 with empty columns',
+    change: setArray('gp/visual/alpha', (v) => { v[17] = NaN; }) },
+  { name: 'inf-visual-offset', field: 'gp/visual/offset',
+    what: 'an Inf in gp/visual/offset was accepted',
+    change: setArray('gp/visual/offset', (v) => { v[3] = Infinity; }) },
+  { name: 'nan-kernel-param', field: 'gp/visual/kernel/log_params',
+    what: 'a NaN kernel parameter was accepted',
+    change: setArray('gp/visual/kernel/log_params', (v) => { v[0] = NaN; }) },
+];
+
+// [{ name, field, what, bytes }] from the model's bytes (default: the shipped model).
+export function hostileModels(modelBytes = readFileSync(shippedModel)) {
+  return HOSTILE.map(({ change, ...h }) => ({ ...h, bytes: edit(modelBytes, change) }));
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
+  const out = process.argv[2] ?? 'hostile-models';
+  const model = process.argv[3] ? readFileSync(process.argv[3]) : undefined;
+  mkdirSync(out, { recursive: true });
+  for (const h of hostileModels(model)) {
+    writeFileSync(path.join(out, `${h.name}.mpm`), h.bytes);
+    console.log(`${h.name}.mpm  (${h.what}; the refusal names ${h.field})`);
+  }
+}
