@@ -15,23 +15,35 @@
 //                                   (default web/dist)
 //   $MOUTHPIECE_ISOLATE=0           without those headers (the pages then use
 //                                   the message port)
+//   $MOUTHPIECE_CACHE               the transcode cache (default a private
+//                                   directory, mode 0700, under ~/.cache)
 //
-// Also importable: startServer({ port, host, model, webDist, isolate }) -> { server, url, close() }.
+// Hostile requests: only GET and HEAD (405 otherwise); only regular files
+// whose real path (symlinks resolved) lies inside web/, models/ or the WASM
+// build; a clip id is transcoded only if its video exists, at most
+// MAX_TRANSCODES at once (503 past a short queue); a 500 says only "server
+// error" (the details go to the server's log).
+//
+// Also importable: startServer({ port, host, model, webDist, isolate, root, cacheDir, log })
+//   -> { server, url, close(), stats() }.
 import { execFile } from 'node:child_process';
 import { createReadStream } from 'node:fs';
-import { mkdir, readFile, rename, stat } from 'node:fs/promises';
+import { lstat, mkdir, readFile, realpath, rename, stat, unlink } from 'node:fs/promises';
 import { createServer } from 'node:http';
-import { tmpdir } from 'node:os';
+import { homedir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { promisify } from 'node:util';
 
-const repoRoot = fileURLToPath(new URL('..', import.meta.url));
+const repoRoot = fileURLToPath(new URL('..', import.meta.url)).replace(/\/$/, '');
 const sharedDir = process.env.MOUTHPIECE_SHARED ?? path.join(repoRoot, '..', 'shared');
 const gridVideo = path.join(sharedDir, 'data', 'grid-s1', 'video');
 const gridAlign = path.join(sharedDir, 'data', 'grid-s1', 'align');
-const cacheDir = path.join(tmpdir(), 'mouthpiece-grid-webm');
+const defaultCache = process.env.MOUTHPIECE_CACHE ??
+  path.join(process.env.XDG_CACHE_HOME ?? path.join(homedir(), '.cache'), 'mouthpiece', 'grid-webm');
 const run = promisify(execFile);
+export const MAX_TRANSCODES = 2;
+const MAX_QUEUED = 8;
 
 const TYPES = {
   '.html': 'text/html; charset=utf-8', '.css': 'text/css; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -39,34 +51,105 @@ const TYPES = {
   '.webm': 'video/webm', '.png': 'image/png', '.svg': 'image/svg+xml', '.txt': 'text/plain; charset=utf-8',
 };
 
-// Resolves `rel` inside `root`, or null if it would leave it.
-function inside(root, rel) {
-  const file = path.join(root, path.normalize(decodeURIComponent(rel)));
-  return file.startsWith(root + path.sep) ? file : null;
+const httpError = (status, message) => Object.assign(new Error(message), { status });
+
+// The real path of `rel` inside `root` if it is a regular file there (symlinks
+// resolved, so none can lead outside), else a 404 error.
+async function fileInside(root, rel) {
+  let decoded;
+  try {
+    decoded = decodeURIComponent(rel);
+  } catch {
+    throw httpError(400, 'bad request');
+  }
+  if (decoded.includes('\0')) throw httpError(400, 'bad request');
+  const notFound = httpError(404, 'not found');
+  let file, realRoot;
+  try {
+    realRoot = await realpath(root);
+    file = await realpath(path.join(realRoot, path.normalize(decoded)));
+  } catch {
+    throw notFound;
+  }
+  if (!file.startsWith(realRoot + path.sep)) throw notFound;
+  const info = await stat(file).catch(() => null);
+  if (!info?.isFile()) throw notFound;
+  return file;
+}
+
+// A directory only this user can use: created 0700, and refused if it is a
+// symlink, someone else's, or open to others (a shared /tmp path could be
+// planted with symlinks by another user).
+async function privateDir(dir) {
+  await mkdir(dir, { recursive: true, mode: 0o700 });
+  const info = await lstat(dir);
+  const mine = typeof process.getuid !== 'function' || info.uid === process.getuid();
+  if (!info.isDirectory() || !mine || (info.mode & 0o077) !== 0)
+    throw new Error(`cache directory ${dir} is not private (a directory of this user, mode 0700)`);
+  return realpath(dir);
+}
+
+// At most `limit` jobs at once, `queue` more waiting; past that a 503.
+function limiter(limit, queue) {
+  let active = 0;
+  const waiting = [];
+  const stats = { started: 0, maxActive: 0, refused: 0 };
+  const release = () => {
+    active--;
+    waiting.shift()?.();
+  };
+  async function runLimited(job) {
+    if (active >= limit) {
+      if (waiting.length >= queue) {
+        stats.refused++;
+        throw httpError(503, 'busy: too many transcodes at once, try again');
+      }
+      await new Promise((resolve) => waiting.push(resolve));
+    }
+    active++;
+    stats.started++;
+    stats.maxActive = Math.max(stats.maxActive, active);
+    try {
+      return await job();
+    } finally {
+      release();
+    }
+  }
+  return { run: runLimited, stats };
 }
 
 // The WebM (VP8 + Opus) of GRID clip `id`, transcoded once; concurrent
-// requests share one ffmpeg run, and the file appears atomically.
-const transcoding = new Map();
-async function gridWebm(id) {
-  const out = path.join(cacheDir, `${id}.webm`);
-  try {
-    await stat(out);
-    return out;
-  } catch { /* not cached yet */ }
-  if (!transcoding.has(id)) {
-    const job = (async () => {
-      await mkdir(cacheDir, { recursive: true });
-      const tmp = `${out}.${process.pid}.tmp.webm`;
-      await run('ffmpeg', ['-v', 'error', '-y', '-i', path.join(gridVideo, `${id}.mpg`),
-        '-c:v', 'libvpx', '-b:v', '1M', '-deadline', 'realtime', '-cpu-used', '8',
-        '-c:a', 'libopus', '-b:a', '96k', tmp]);
-      await rename(tmp, out);
-      return out;
-    })().finally(() => transcoding.delete(id));
-    transcoding.set(id, job);
+// requests share one ffmpeg run, and the file appears atomically. Only ids
+// whose video exists start ffmpeg.
+function gridTranscoder(cacheReady, videoDir) {
+  const transcoding = new Map();
+  const limit = limiter(MAX_TRANSCODES, MAX_QUEUED);
+  async function webm(id) {
+    const cache = await cacheReady;
+    const out = path.join(cache, `${id}.webm`);
+    const cached = await lstat(out).catch(() => null);
+    if (cached?.isFile()) return out;
+    if (cached) throw new Error(`cache entry ${out} is not a regular file`);
+    const source = await fileInside(videoDir, `${id}.mpg`);
+    if (!transcoding.has(id)) {
+      const job = limit.run(async () => {
+        const tmp = `${out}.${process.pid}.${Math.random().toString(36).slice(2)}.tmp.webm`;
+        try {
+          await run('ffmpeg', ['-v', 'error', '-nostdin', '-n', '-i', `file:${source}`,
+            '-c:v', 'libvpx', '-b:v', '1M', '-deadline', 'realtime', '-cpu-used', '8',
+            '-c:a', 'libopus', '-b:a', '96k', `file:${tmp}`]);
+          await rename(tmp, out);
+        } catch (e) {
+          await unlink(tmp).catch(() => {});
+          throw e;
+        }
+        return out;
+      }).finally(() => transcoding.delete(id));
+      transcoding.set(id, job);
+    }
+    return transcoding.get(id);
   }
-  return transcoding.get(id);
+  return { webm, stats: limit.stats };
 }
 
 // The words of a GRID clip from its alignment ("start end word" lines; sil and sp are pauses).
@@ -80,13 +163,13 @@ async function gridWords(id) {
 }
 
 // Held-out GRID clips (models/splits/test.txt) whose video is present: [{ id, words }].
-async function samples() {
+async function samples(videoDir) {
   const text = await readFile(path.join(repoRoot, 'models', 'splits', 'test.txt'), 'utf8');
   const ids = text.split('\n').map((l) => l.trim()).filter((l) => l && !l.startsWith('#'));
   const present = [];
   for (const id of ids) {
     try {
-      await stat(path.join(gridVideo, `${id}.mpg`));
+      await stat(path.join(videoDir, `${id}.mpg`));
       present.push({ id, words: await gridWords(id) });
     } catch { /* clip not in this data directory */ }
   }
@@ -96,7 +179,7 @@ async function samples() {
 // The file, or the byte range a media element asks for (so players can seek).
 async function sendFile(req, res, file) {
   const info = await stat(file);
-  if (!info.isFile()) throw Object.assign(new Error('not a file'), { code: 'ENOENT' });
+  if (!info.isFile()) throw httpError(404, 'not found');
   const headers = { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-cache', 'accept-ranges': 'bytes' };
   const [, from, to] = /^bytes=(\d*)-(\d*)$/.exec(req.headers.range ?? '') ?? [];
   let start = 0, end = info.size - 1, status = 200;
@@ -113,50 +196,58 @@ async function sendFile(req, res, file) {
 }
 
 export function startServer({ port = 8080, host = '127.0.0.1', model = process.env.MOUTHPIECE_MODEL,
-                              webDist = process.env.MOUTHPIECE_WEB_DIST, isolate = process.env.MOUTHPIECE_ISOLATE !== '0' } = {}) {
-  const modelFile = model ? path.resolve(model) : path.join(repoRoot, 'models', 'grid-s1.mpm');
-  const distDir = path.resolve(webDist ?? path.join(repoRoot, 'web', 'dist'));
+                              webDist = process.env.MOUTHPIECE_WEB_DIST, isolate = process.env.MOUTHPIECE_ISOLATE !== '0',
+                              root = repoRoot, cacheDir = defaultCache, videoDir = gridVideo,
+                              log = (...a) => console.error(...a) } = {}) {
+  const modelFile = model ? path.resolve(model) : path.join(root, 'models', 'grid-s1.mpm');
+  const distDir = path.resolve(webDist ?? path.join(root, 'web', 'dist'));
+  const cacheReady = privateDir(cacheDir);
+  cacheReady.catch(() => {});  // reported by the requests that need it
+  const grid = gridTranscoder(cacheReady, videoDir);
   const server = createServer(async (req, res) => {
-    const url = new URL(req.url, 'http://localhost');
-    const p = url.pathname;
+    let p = req.url;
     if (isolate) {
       res.setHeader('cross-origin-opener-policy', 'same-origin');
       res.setHeader('cross-origin-embedder-policy', 'require-corp');
     }
     try {
+      if (req.method !== 'GET' && req.method !== 'HEAD') {
+        res.writeHead(405, { allow: 'GET, HEAD', 'content-type': 'text/plain; charset=utf-8' }).end('method not allowed');
+        return;
+      }
+      const url = new URL(req.url, 'http://localhost');
+      p = url.pathname;
       if (p === '/' || p === '/demo' || p === '/demo/') {
         res.writeHead(302, { location: `/web/demo/${url.search}` }).end();
       } else if (p === '/favicon.ico') {
         res.writeHead(204).end();
       } else if (p === '/api/samples') {
-        res.writeHead(200, { 'content-type': 'application/json' }).end(JSON.stringify(await samples()));
+        res.writeHead(200, { 'content-type': 'application/json' }).end(JSON.stringify(await samples(videoDir)));
       } else if (p === '/models/grid-s1.mpm') {
         await sendFile(req, res, modelFile);
-      } else if (/^\/grid\/[a-z0-9]+\.webm$/.test(p)) {
-        await sendFile(req, res, await gridWebm(path.basename(p, '.webm')));
+      } else if (/^\/grid\/[a-z0-9]{1,32}\.webm$/.test(p)) {
+        await sendFile(req, res, await grid.webm(path.basename(p, '.webm')));
       } else if (p.startsWith('/web/dist/')) {
-        const file = inside(distDir, p.slice('/web/dist/'.length));
-        if (!file) return res.writeHead(404).end('not found');
-        await sendFile(req, res, file);
+        await sendFile(req, res, await fileInside(distDir, p.slice('/web/dist/'.length)));
       } else {
         const [, top, rest] = /^\/(web|models)\/(.*)$/.exec(p) ?? [];
-        let file = top && inside(path.join(repoRoot, top), rest || '.');
-        if (!file) return res.writeHead(404).end('not found');
-        if (p.endsWith('/')) file = path.join(file, 'index.html');
-        await sendFile(req, res, file);
+        if (!top) throw httpError(404, 'not found');
+        await sendFile(req, res, await fileInside(path.join(root, top), p.endsWith('/') ? `${rest}index.html` : rest));
       }
     } catch (e) {
       if (res.headersSent) return res.destroy(e);
-      const missing = e.code === 'ENOENT';
-      res.writeHead(missing ? 404 : 500, { 'content-type': 'text/plain; charset=utf-8' })
-        .end(missing ? `not found: ${p}` : `server error: ${e.message}`);
+      const status = e.status ?? (e.code === 'ENOENT' ? 404 : 500);
+      // Details (paths, ffmpeg's command line) go to the log, never to the client.
+      if (status === 500) log(`serve.mjs: ${req.method} ${p}: ${e.stack ?? e}`);
+      const text = status === 404 ? 'not found' : status === 500 ? 'server error' : e.message;
+      res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8' }).end(text);
     }
   });
   return new Promise((resolve, reject) => {
     server.once('error', reject);
     server.listen(port, host, () => {
       const url = `http://${host}:${server.address().port}`;
-      resolve({ server, url, close: () => new Promise((done) => server.close(done)) });
+      resolve({ server, url, close: () => new Promise((done) => server.close(done)), stats: () => ({ ...grid.stats }) });
     });
   });
 }

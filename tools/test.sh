@@ -15,4 +15,4 @@ echo "== JavaScript / WASM tests (node --test)"
 node --test tests/js/*.test.mjs
 
 echo "== browser end-to-end tests (node --test, headless Chromium)"
-node --test tests/e2e/renderer.test.mjs tests/e2e/demo.test.mjs tests/e2e/demo-controls.test.mjs tests/e2e/embed.test.mjs tests/e2e/latency.test.mjs
+node --test tests/e2e/server.test.mjs tests/e2e/renderer.test.mjs tests/e2e/demo.test.mjs tests/e2e/demo-controls.test.mjs tests/e2e/embed.test.mjs tests/e2e/latency.test.mjs
