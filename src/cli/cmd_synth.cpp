@@ -65,13 +65,13 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
                    "stream the audio through the live synthesiser with K frames of look-ahead (0: back-constraint "
                    "only); without it the whole recording is synthesised offline")
         ->type_name("K")
-        ->check(atLeast(0));
+        ->check(between(0, synth::kMaxLookahead));
     app.add_option("--iterations", args.iterations,
                    "refinement iterations under the GP likelihood and dynamics (default: 0 offline, the "
                    "back-constraint alone, which is the most accurate on held-out GRID clips; 5 per frame with "
                    "--lookahead)")
         ->type_name("N")
-        ->check(atLeast(0));
+        ->check(between(0, synth::kMaxRefineIterations));
     app.callback([&args] {
         if (args.video.empty() && args.paramsCsv.empty() && args.landmarksCsv.empty())
             throw CLI::ValidationError("nothing to write: give -o OUT.mp4, --params and/or --landmarks");

@@ -47,6 +47,10 @@ CLI::Validator atLeast(double min) {
     return numberCheck(">= " + numberText(min), [min](double v) { return v >= min; });
 }
 
+CLI::Validator between(double min, double max) {
+    return numberCheck("in " + numberText(min) + ".." + numberText(max), [min, max](double v) { return v >= min && v <= max; });
+}
+
 CLI::Validator positive() {
     return numberCheck("> 0", [](double v) { return v > 0; });
 }

@@ -12,6 +12,7 @@ namespace mp::cli {
 
 // A number >= min (integers and reals alike), a number > 0, a fraction in (0, 1].
 CLI::Validator atLeast(double min);
+CLI::Validator between(double min, double max);  // min <= number <= max
 CLI::Validator positive();
 CLI::Validator fraction();
 

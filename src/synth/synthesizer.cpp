@@ -55,6 +55,9 @@ SynthResult synthesizeFeatures(const Model& model, const Eigen::MatrixXf& featur
     if (features.cols() != sg.audioDim())
         throw std::invalid_argument("features have " + std::to_string(features.cols()) + " coefficients, the model " +
                                     std::to_string(sg.audioDim()));
+    if (options.refineIterations < 0 || options.refineIterations > kMaxRefineIterations)
+        throw std::invalid_argument("refinement iterations must be 0.." + std::to_string(kMaxRefineIterations) +
+                                    ", got " + std::to_string(options.refineIterations));
     const gp::Mat Y = features.cast<double>();
     gp::Mat X;
     if (options.init == LatentInit::BackConstraint) {
@@ -90,8 +93,12 @@ StreamingSynthesizer::StreamingSynthesizer(const Model& model, double sampleRate
       window_(model.sgplvm.windowFrames() * model.sgplvm.audioDim()),
       params_(model.paramCount()),
       landmarks_(2 * model.landmarkCount()) {
-    if (lookahead < 0) throw std::invalid_argument("look-ahead must be >= 0 frames");
-    if (refineIterations < 0) throw std::invalid_argument("refinement iterations must be >= 0");
+    if (lookahead < 0 || lookahead > kMaxLookahead)
+        throw std::invalid_argument("look-ahead must be 0.." + std::to_string(kMaxLookahead) + " frames, got " +
+                                    std::to_string(lookahead));
+    if (refineIterations < 0 || refineIterations > kMaxRefineIterations)
+        throw std::invalid_argument("refinement iterations must be 0.." + std::to_string(kMaxRefineIterations) +
+                                    ", got " + std::to_string(refineIterations));
     fresh_.reserve(64 * static_cast<size_t>(model.sgplvm.audioDim()));
 }
 

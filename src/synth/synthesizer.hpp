@@ -20,6 +20,12 @@ namespace mp::synth {
 enum class LatentInit { BackConstraint, Hmm };
 LatentInit parseLatentInit(const std::string& name);  // "bc" or "hmm"; throws std::invalid_argument
 
+// Bounds on the integer options (the CLI and the JS API hold them too):
+// 250 frames of look-ahead is 10 s of latency; 1000 refinement iterations is
+// far past where refinement stops improving.
+constexpr int kMaxLookahead = 250;
+constexpr int kMaxRefineIterations = 1000;
+
 struct SynthOptions {
     LatentInit init = LatentInit::BackConstraint;
     int refineIterations = 20;  // SCG iterations on eq. 9; 0 keeps the initialisation

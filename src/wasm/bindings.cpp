@@ -167,7 +167,9 @@ public:
         return rethrowAsJsError([&] {
             std::vector<float> samples;
             copyFromJs(pcm, "Float32Array", "synthesize: pcm", samples);
-            if (iterations < 0) throw std::invalid_argument("synthesize: iterations must be >= 0");
+            if (iterations < 0 || iterations > mp::synth::kMaxRefineIterations)
+                throw std::invalid_argument("synthesize: iterations must be 0.." +
+                                            std::to_string(mp::synth::kMaxRefineIterations));
             const mp::synth::SynthOptions options{mp::synth::parseLatentInit(init), iterations};
             const mp::synth::SynthResult r = mp::synth::synthesize(*model_, samples.data(), samples.size(), sampleRate, options);
             // Row-major copies: the result matrices are column-major.

@@ -36,8 +36,9 @@ add_executable(mp_tests
   test_stats_significance.cpp
   test_synth.cpp
   test_common.cpp
+  test_hostile.cpp
 )
-target_link_libraries(mp_tests PRIVATE mp_experiment GTest::gtest_main)
+target_link_libraries(mp_tests PRIVATE mp_experiment mp_fuzz_lib GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
 # and the committed fixtures through MOUTHPIECE_FIXTURES.
 target_compile_definitions(mp_tests PRIVATE

@@ -115,8 +115,10 @@ TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheBackConstraint) {
     expectRefused("synth m.mpm in.wav", "nothing to write");
     expectRefused("synth m.mpm in.wav --params p.csv --init viterbi", "--init");
     expectRefused("synth m.mpm in.wav --params p.csv --init hmm --lookahead 1", "initialises from the back-constraint");
-    expectRefused("synth m.mpm in.wav --params p.csv --lookahead -1", "--lookahead: must be >= 0");
-    expectRefused("synth m.mpm in.wav --params p.csv --iterations -2", "--iterations: must be >= 0");
+    expectRefused("synth m.mpm in.wav --params p.csv --lookahead -1", "--lookahead: must be in 0..250");
+    expectRefused("synth m.mpm in.wav --params p.csv --lookahead 2147483647", "--lookahead: must be in 0..250");
+    expectRefused("synth m.mpm in.wav --params p.csv --iterations -2", "--iterations: must be in 0..1000");
+    expectRefused("synth m.mpm in.wav --params p.csv --iterations 2147483648", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --side-by-side v.mpg", "--output");
     expectRefused("synth m.mpm --params p.csv", "IN is required");
 }
