@@ -87,6 +87,7 @@ add_subdirectory(src/eval)
 
 if(EMSCRIPTEN)
   add_subdirectory(src/wasm)
+  add_subdirectory(tools/fuzz)  # the fuzz driver for Node (build/wasm/tools/fuzz/mp_fuzz.cjs)
 else()
   add_subdirectory(src/host)
   add_subdirectory(src/media)

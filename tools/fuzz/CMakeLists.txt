@@ -1,7 +1,7 @@
 # Fuzzing the container and model loaders (see tools/fuzz/README.md): the
-# structured mutator and what a file is put through, a seeded driver (native,
-# and WebAssembly through tools/fuzz/wasm), and with MOUTHPIECE_LIBFUZZER a
-# coverage-guided libFuzzer target (clang).
+# structured mutator and what a file is put through, a seeded driver (native;
+# in the WASM build a Node program, mp_fuzz.cjs), and with MOUTHPIECE_LIBFUZZER
+# a coverage-guided libFuzzer target (clang).
 add_library(mp_fuzz_lib STATIC mutator.cpp exercise.cpp)
 target_link_libraries(mp_fuzz_lib PUBLIC mp_core)
 target_include_directories(mp_fuzz_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
