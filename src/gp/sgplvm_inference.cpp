@@ -58,8 +58,8 @@ void SgplvmInference::prepare() {
     {
         Eigen::RowVectorXd z(visualDim());
         for (Eigen::Index j = 0; j < K; ++j) {
-            const double var = gpPredict(visual_, states_.row(j), z, wsVisual_);
-            if (!z.allFinite() || !std::isfinite(var) ||
+            gpPredict(visual_, states_.row(j), z, wsVisual_, /*withVariance=*/false);
+            if (!z.allFinite() ||
                 !(z.array().abs() < double(std::numeric_limits<float>::max())).all())
                 throw io::FormatError("SGPLVM: the visual GP predicts non-finite values at the model's own state " +
                                       std::to_string(j));

@@ -6,6 +6,7 @@
 // replays them), made here rather than committed as binaries.
 //
 //   node tools/fuzz/hostile.mjs [OUT_DIR] [MODEL]   writes OUT_DIR/<name>.mpm
+//   node tools/fuzz/hostile.mjs --lite OUT.mpm [MODEL]  a lighter seed (liteModel below)
 //
 // Each entry: name, what it reproduces, the field the refusal must name.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -83,7 +84,39 @@ export function hostileModels(modelBytes = readFileSync(shippedModel)) {
   return HOSTILE.map(({ change, ...h }) => ({ ...h, bytes: edit(modelBytes, change) }));
 }
 
+// A lighter seed for long campaigns: the shipped model with fewer Viterbi
+// states and support points (rows of alpha and states, blocks of var_mat:
+// still a consistent model, its GP sums shorter), so a case costs less while
+// every loader and code path is the same.
+export function liteModel(modelBytes = readFileSync(shippedModel), { states = 32, support = 48 } = {}) {
+  const c = readContainer(modelBytes);
+  const rows = (name, n) => {
+    const a = c.arrays.get(name);
+    const [r, cols] = a.shape;
+    const keep = Math.min(r, n);
+    setValues(a, values(a).subarray(0, keep * cols));
+    a.shape = [keep, cols];
+    return keep;
+  };
+  rows('gp/states', states);
+  for (const gp of ['audio', 'visual', 'dynamics']) {
+    const m = rows(`gp/${gp}/support`, support);
+    rows(`gp/${gp}/alpha`, m);
+    const v = c.arrays.get(`gp/${gp}/var_mat`);
+    const n = v.shape[0], all = values(v), sub = new Float32Array(m * m);
+    for (let i = 0; i < m; i++) sub.set(all.subarray(i * n, i * n + m), i * m);
+    setValues(v, sub);
+    v.shape = [m, m];
+  }
+  c.meta.set('info/lite', `the shipped model cut to ${states} states and ${support} support points, for fuzzing`);
+  return writeContainer(c);
+}
+
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
+  if (process.argv[2] === '--lite') {
+    writeFileSync(process.argv[3], liteModel(process.argv[4] ? readFileSync(process.argv[4]) : undefined));
+    process.exit(0);
+  }
   const out = process.argv[2] ?? 'hostile-models';
   const model = process.argv[3] ? readFileSync(process.argv[3]) : undefined;
   mkdirSync(out, { recursive: true });
