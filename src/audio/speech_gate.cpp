@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "audio/meta_number.hpp"
+#include "io/checked.hpp"
 #include "io/container.hpp"
 
 namespace mp::audio {
@@ -22,9 +23,10 @@ void SpeechGateParams::save(io::Container& c, const std::string& prefix) const {
 }
 
 SpeechGateParams SpeechGateParams::load(const io::Container& c, const std::string& prefix) {
+    const io::Fields f(c, prefix + "/");
     SpeechGateParams p;
-    p.marginDb = static_cast<float>(c.metaNumber(prefix + "/margin_db"));
-    p.floorRiseDbPerFrame = static_cast<float>(c.metaNumber(prefix + "/floor_rise_db_per_frame"));
+    p.marginDb = static_cast<float>(f.real("margin_db", 0.0, 1000.0));
+    p.floorRiseDbPerFrame = static_cast<float>(f.real("floor_rise_db_per_frame", 0.0, 1000.0));
     try {
         p.validate();
     } catch (const std::invalid_argument& e) {

@@ -7,6 +7,7 @@
 
 #include "audio/meta_number.hpp"
 #include "common/text.hpp"
+#include "io/checked.hpp"
 #include "io/container.hpp"
 
 namespace mp::audio {
@@ -79,16 +80,15 @@ void VtlnModel::save(io::Container& c, const std::string& prefix) const {
 }
 
 VtlnModel VtlnModel::load(const io::Container& c, const std::string& prefix) {
+    // Ranges here (no file value reaches a cast unchecked), the relations in validate().
+    const io::Fields f(c, prefix + "/");
     VtlnParams p;
-    p.warps = parseWarps(prefix + "/warps", c.meta(prefix + "/warps"));
+    p.warps = parseWarps(f.full("warps"), f.text("warps"));
     p.gate = SpeechGateParams::load(c, prefix + "/gate");
-    p.forgetFrames = static_cast<float>(c.metaNumber(prefix + "/forget_frames"));
-    const double warmup = c.metaNumber(prefix + "/warmup_frames");
-    if (!(warmup >= 0.0 && warmup <= 1e6 && warmup == std::floor(warmup)))
-        throw io::FormatError(prefix + "/warmup_frames: must be a whole number in 0..1e6");
-    p.warmupFrames = static_cast<int>(warmup);
-    p.priorPerFrame = static_cast<float>(c.metaNumber(prefix + "/prior_per_frame"));
-    p.hysteresis = static_cast<float>(c.metaNumber(prefix + "/hysteresis"));
+    p.forgetFrames = static_cast<float>(f.real("forget_frames", 0.0, 1e9));
+    p.warmupFrames = static_cast<int>(f.integer("warmup_frames", 0, 1000000));
+    p.priorPerFrame = static_cast<float>(f.real("prior_per_frame", 0.0, 1e6));
+    p.hysteresis = static_cast<float>(f.real("hysteresis", 0.0, 1e6));
     VtlnModel m{p, RunningCmvnParams::load(c, prefix + "/cmvn"), stats::DiagonalGmm::load(c, prefix + "/gmm")};
     try {
         m.validate();

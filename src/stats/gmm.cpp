@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/random.hpp"
+#include "io/checked.hpp"
 #include "io/container.hpp"
 #include "stats/kmeans.hpp"
 
@@ -14,7 +15,7 @@ namespace mp::stats {
 namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
-constexpr uint64_t kMaxComponents = 4096, kMaxDim = 4096;
+constexpr int64_t kMaxComponents = 4096, kMaxDim = 4096;
 
 std::string at(Eigen::Index i, Eigen::Index j) { return "(" + std::to_string(i) + ", " + std::to_string(j) + ")"; }
 
@@ -174,22 +175,13 @@ void DiagonalGmm::save(io::Container& c, const std::string& prefix) const {
 }
 
 DiagonalGmm DiagonalGmm::load(const io::Container& c, const std::string& prefix) {
-    // Shapes first, against bounds, so nothing is read on an absurd size.
-    const auto shape = [&](const char* name, std::vector<uint64_t> max) {
-        const io::Array& a = c.array(prefix + "/" + name);
-        if (a.shape.size() != max.size())
-            throw io::FormatError(prefix + "/" + name + ": " + std::to_string(a.shape.size()) + "-D, expected " +
-                                  std::to_string(max.size()) + "-D");
-        for (size_t i = 0; i < max.size(); ++i)
-            if (a.shape[i] < 1 || a.shape[i] > max[i])
-                throw io::FormatError(prefix + "/" + name + ": size " + std::to_string(a.shape[i]) + " outside 1.." +
-                                      std::to_string(max[i]));
-    };
-    shape("weights", {kMaxComponents});
-    shape("means", {kMaxComponents, kMaxDim});
-    shape("variances", {kMaxComponents, kMaxDim});
-    const Eigen::VectorXf w = c.vector(prefix + "/weights");
-    const Eigen::MatrixXf mu = c.matrix(prefix + "/means"), var = c.matrix(prefix + "/variances");
+    // Shapes and finiteness checked before anything is read (io/checked), then the mixture's own rules.
+    const io::Fields f(c, prefix + "/");
+    const Eigen::VectorXf w = f.vector("weights", io::Extent::between(1, kMaxComponents));
+    const Eigen::MatrixXf mu =
+        f.matrix("means", io::Extent::exactly(w.size(), "one row per weight"), io::Extent::between(1, kMaxDim));
+    const Eigen::MatrixXf var = f.matrix("variances", io::Extent::exactly(mu.rows(), "the rows of 'means'"),
+                                         io::Extent::exactly(mu.cols(), "the columns of 'means'"));
     const std::string p = problem(w, mu, var);
     if (!p.empty()) throw io::FormatError(prefix + "/" + p);
     return DiagonalGmm(w, mu, var);

@@ -152,7 +152,7 @@ TEST(Gmm, SavesLoadsAndRefusesMalformedFilesNamingTheArray) {
     expectRefused(with("means", mu.topRows(2)), "vtln/gmm/means");
     expectRefused(with("variances", var.leftCols(2)), "vtln/gmm/variances");
     mu(1, 2) = NAN;
-    expectRefused(with("means", mu), "vtln/gmm/means: entry (1, 2)");
+    expectRefused(with("means", mu), "'vtln/gmm/means' element");
     var(2, 0) = -1.0f;
     expectRefused(with("variances", var), "vtln/gmm/variances: entry (2, 0)");
     Eigen::VectorXf w = g.weights();
