@@ -11,10 +11,13 @@ target_link_libraries(mp_fuzz PRIVATE mp_fuzz_lib)
 
 if(EMSCRIPTEN)
   # Node with direct file access; the same exception scheme as the library.
+  # Synchronous instantiation from the file: Node 20 has a fetch() that
+  # Emscripten 3.1.6 would use, and it cannot fetch a path.
   target_compile_options(mp_fuzz_lib PRIVATE -msimd128 -fwasm-exceptions)
   target_compile_options(mp_fuzz PRIVATE -msimd128 -fwasm-exceptions)
   target_link_options(mp_fuzz PRIVATE -fwasm-exceptions -O3 -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1
-                      -sMAXIMUM_MEMORY=4GB -sENVIRONMENT=node)
+                      -sMAXIMUM_MEMORY=4GB -sENVIRONMENT=node
+                      -sWASM_ASYNC_COMPILATION=0)
   set_target_properties(mp_fuzz PROPERTIES SUFFIX .cjs)
 else()
   target_compile_options(mp_fuzz_lib PRIVATE -Wall -Wextra)

@@ -1,30 +1,36 @@
 #!/usr/bin/env bash
-# Fuzz campaigns over the shipped model's CRC-valid structured mutations
-# (tools/fuzz/mutator.cpp). The same cases (seed, index) run natively under
+# Fuzz campaigns over CRC-valid structured mutations (tools/fuzz/mutator.cpp)
+# of the fuzz seed: the shipped model plus a VTLN section (tools/fuzz/hostile.mjs
+# --seed), so every loader is reached. The same cases (seed, index) run natively under
 # AddressSanitizer + UBSan (build/asan) and as WebAssembly in Node
 # (build/wasm), after the hostile files of tools/fuzz/hostile.mjs are
 # replayed; then libFuzzer, coverage-guided from the shipped model.
 #
 #   tools/fuzz/campaign.sh --ci             what tools/test.sh runs (a few minutes)
-#   tools/fuzz/campaign.sh CASES [SEED]     the long campaign: CASES cases each, natively and in WASM
+#   tools/fuzz/campaign.sh CASES [SEED] [SECONDS]
+#                                           the long campaign: CASES cases each (at most SECONDS
+#                                           each), natively and in WASM, from the lite seed
 # Builds first: tools/build.sh asan and tools/build.sh wasm. Saves any failing
 # file under build/fuzz-findings/. Exit status 1 on any crash, hang (> 10 s),
 # silent NaN or out-of-memory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-model=models/grid-s1.mpm
 findings=build/fuzz-findings
 mkdir -p "$findings"
-hostile=$(mktemp -d)
-trap 'rm -rf "$hostile"' EXIT
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+hostile=$work/hostile model=$work/seed.mpm
 node tools/fuzz/hostile.mjs "$hostile" >/dev/null
+node tools/fuzz/hostile.mjs --seed "$model"
 
 if [ "${1:-}" = --ci ]; then
-  cases=1500 seed=$(( $(date +%s) / 86400 ))  # a new day, new cases; the run says which
+  # A new day, new cases (the run says which); at most 5 minutes each on a busy machine.
+  cases=1500 seed=$(( $(date +%s) / 86400 )) seconds=300
   libfuzzer_runs=300
 else
-  cases=${1:?usage: campaign.sh --ci | CASES [SEED]} seed=${2:-1}
+  cases=${1:?usage: campaign.sh --ci | CASES [SEED] [SECONDS]} seed=${2:-1} seconds=${3:-0}
   libfuzzer_runs=$(( cases / 10 ))
+  node tools/fuzz/hostile.mjs --seed "$model" --lite  # cheaper cases, the same code paths
 fi
 
 # Native, under the sanitizers. A report aborts the process: the driver names
@@ -32,15 +38,16 @@ fi
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=2048
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 echo "-- native (AddressSanitizer + UBSan): $cases cases, seed $seed"
-build/asan/tools/fuzz/mp_fuzz "$model" --seed "$seed" --cases "$cases" --save-dir "$findings" \
+build/asan/tools/fuzz/mp_fuzz "$model" --seed "$seed" --cases "$cases" --seconds "$seconds" --save-dir "$findings" \
   --replay "$hostile"/*.mpm
 
 echo "-- WASM (Node): $cases cases, seed $seed"
-node build/wasm/tools/fuzz/mp_fuzz.cjs "$model" --seed "$seed" --cases "$cases" --save-dir "$findings" \
+node build/wasm/tools/fuzz/mp_fuzz.cjs "$model" --seed "$seed" --cases "$cases" --seconds "$seconds" --save-dir "$findings" \
   --replay "$hostile"/*.mpm
 
 echo "-- libFuzzer (coverage-guided, AddressSanitizer + UBSan): $libfuzzer_runs runs"
-corpus=$(mktemp -d)
+corpus=$work/corpus
+mkdir "$corpus"
 cp "$model" "$corpus/"
 status=0
 build/asan/tools/fuzz/mp_fuzz_libfuzzer -runs="$libfuzzer_runs" -max_len=4000000 -timeout=10 \
@@ -48,6 +55,5 @@ build/asan/tools/fuzz/mp_fuzz_libfuzzer -runs="$libfuzzer_runs" -max_len=4000000
   -artifact_prefix="$findings/" "$corpus" >"$findings/libfuzzer.log" 2>&1 || status=$?
 grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb|==[0-9]+==|SUMMARY|mp_fuzz|Done)' \
   "$findings/libfuzzer.log" || true
-rm -rf "$corpus"
 [ "$status" -eq 0 ] || echo "libFuzzer failed (status $status): $findings/libfuzzer.log"
 exit "$status"

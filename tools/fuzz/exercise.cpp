@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aam/texture_images.hpp"
+#include "audio/vtln.hpp"
 #include "io/container.hpp"
 #include "synth/model.hpp"
 #include "synth/synthesizer.hpp"
@@ -83,6 +84,25 @@ Outcome use(const synth::Model& model) {
     return {Outcome::Loaded, {}};
 }
 
+// A VTLN section (the fuzz seed has one, a model may): loaded, then one
+// second of log-mel candidates (speech and pauses) through the online estimator.
+std::string useVtln(const io::Container& c) {
+    if (!c.hasMeta("vtln/warps")) return {};
+    const audio::VtlnModel m = audio::VtlnModel::load(c, "vtln");
+    std::vector<Eigen::MatrixXf> candidates(m.params.warps.size());
+    for (size_t k = 0; k < candidates.size(); ++k) {
+        candidates[k].resize(100, m.dim());
+        for (Eigen::Index t = 0; t < 100; ++t)
+            for (Eigen::Index d = 0; d < m.dim(); ++d)
+                candidates[k](t, d) = float((t / 25 % 2 ? 8.0 : -2.0) + std::sin(0.1 * t * (d + 1) + double(k)));
+    }
+    const audio::VtlnResult r = audio::normalizeWithVtln(m, candidates);
+    if (!r.features.allFinite()) return "vtln: features not finite";
+    for (double w : r.warps)
+        if (!std::isfinite(w)) return "vtln: warp not finite";
+    return {};
+}
+
 }  // namespace
 
 const char* kindName(Outcome::Kind k) {
@@ -100,11 +120,20 @@ Outcome exercise(const uint8_t* data, size_t size) {
     std::unique_ptr<synth::Model> model;
     try {
         const io::Container c = io::Container::parse(data, size);
-        try {  // the AAM on its own, as `mouthpiece aam` and `render` load it
-            aam::AamModel::load(c, "aam/");
+        try {  // a refused VTLN section is fine; a loaded one must give finite output
+            if (const std::string bad = useVtln(c); !bad.empty()) return {Outcome::SilentNaN, bad};
         } catch (const io::FormatError&) {
         }
-        model = std::make_unique<synth::Model>(synth::Model::load(c));
+        try {
+            model = std::make_unique<synth::Model>(synth::Model::load(c));
+        } catch (const io::FormatError&) {
+            // The model loads its AAM last: the AAM on its own too, as `mouthpiece aam` and `render` load it.
+            try {
+                aam::AamModel::load(c, "aam/");
+            } catch (const io::FormatError&) {
+            }
+            throw;
+        }
     } catch (const std::bad_alloc&) {
         return {Outcome::OutOfMemory, "bad_alloc while loading"};
     } catch (const std::exception& e) {

@@ -1,6 +1,6 @@
 #pragma once
 // What the fuzzers do with one file: parse it, load it as a model (and as an
-// AAM), and if it loads, use it as the browser and the CLI would: offline
+// AAM, and its VTLN section if it has one), and if it loads, use it as the browser and the CLI would: offline
 // synthesis (both initialisations), streaming with look-ahead, the renderer's
 // appearance and one CPU-rendered frame. Any std::exception is a refusal
 // (its message must name the problem); a loaded file whose outputs are not

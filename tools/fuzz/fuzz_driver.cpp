@@ -1,7 +1,7 @@
 // Seeded mutation driver: every case is a structured mutation of a seed file
 // (tools/fuzz/mutator.cpp), re-sealed with valid checksums, then put through
 // exercise(). The same program runs natively (under AddressSanitizer + UBSan
-// in build/asan) and as WebAssembly in Node (build/wasm-fuzz), so both see the
+// in build/asan) and as WebAssembly in Node (build/wasm/tools/fuzz/mp_fuzz.cjs), so both see the
 // same files: case i of seed s is the same bytes everywhere.
 //
 //   mp_fuzz SEED_FILE [--seed S] [--cases N] [--first I] [--seconds T]
@@ -31,6 +31,7 @@
 #include <unistd.h>
 #endif
 
+#include "audio/vtln.hpp"
 #include "exercise.hpp"
 #include "io/atomic_file.hpp"
 #include "mutator.hpp"
@@ -128,6 +129,13 @@ int main(int argc, char** argv) {
 
     const std::vector<uint8_t> seedBytes = mp::io::readFile(seedFile);
     const mp::io::Container seedContainer = mp::io::Container::parse(seedBytes.data(), seedBytes.size());
+    // Mutations of a seed that is itself refused would test nothing past the refusal.
+    if (const mp::fuzz::Outcome o = mp::fuzz::exercise(seedBytes.data(), seedBytes.size());
+        o.kind != mp::fuzz::Outcome::Loaded) {
+        std::fprintf(stderr, "mp_fuzz: the seed %s does not load: %s\n", seedFile.c_str(), o.message.c_str());
+        return 2;
+    }
+    if (seedContainer.hasMeta("vtln/warps")) mp::audio::VtlnModel::load(seedContainer, "vtln");
 
     std::map<std::string, long long> counts;
     std::set<std::string> messages;

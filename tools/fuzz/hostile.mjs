@@ -6,7 +6,7 @@
 // replays them), made here rather than committed as binaries.
 //
 //   node tools/fuzz/hostile.mjs [OUT_DIR] [MODEL]   writes OUT_DIR/<name>.mpm
-//   node tools/fuzz/hostile.mjs --lite OUT.mpm [MODEL]  a lighter seed (liteModel below)
+//   node tools/fuzz/hostile.mjs --seed OUT.mpm [--lite] [MODEL]  the fuzzers' seed (fuzzSeed below)
 //
 // Each entry: name, what it reproduces, the field the refusal must name.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -84,12 +84,19 @@ export function hostileModels(modelBytes = readFileSync(shippedModel)) {
   return HOSTILE.map(({ change, ...h }) => ({ ...h, bytes: edit(modelBytes, change) }));
 }
 
-// A lighter seed for long campaigns: the shipped model with fewer Viterbi
-// states and support points (rows of alpha and states, blocks of var_mat:
-// still a consistent model, its GP sums shorter), so a case costs less while
-// every loader and code path is the same.
-export function liteModel(modelBytes = readFileSync(shippedModel), { states = 32, support = 48 } = {}) {
+// The fuzzers' seed: the shipped model plus a VTLN section (a small reference
+// GMM over 23 log-mel bins), so one file reaches every loader. With `lite`
+// the model keeps fewer Viterbi states and support points (rows of alpha and
+// states, blocks of var_mat: still consistent, its GP sums shorter), so a
+// case costs less while every loader and code path is the same.
+export function fuzzSeed(modelBytes = readFileSync(shippedModel), { lite = false, states = 32, support = 48 } = {}) {
   const c = readContainer(modelBytes);
+  if (lite) cutModel(c, states, support);
+  addVtln(c);
+  return writeContainer(c);
+}
+
+function cutModel(c, states, support) {
   const rows = (name, n) => {
     const a = c.arrays.get(name);
     const [r, cols] = a.shape;
@@ -109,12 +116,32 @@ export function liteModel(modelBytes = readFileSync(shippedModel), { states = 32
     v.shape = [m, m];
   }
   c.meta.set('info/lite', `the shipped model cut to ${states} states and ${support} support points, for fuzzing`);
-  return writeContainer(c);
+}
+
+// What VtlnModel::save writes (src/audio/vtln.cpp), with plausible values.
+function addVtln(c, dim = 23, components = 4) {
+  const f32 = (shape, f) => {
+    const n = shape.reduce((a, b) => a * b, 1);
+    const a = { dtype: 'f32', shape };
+    setValues(a, Float32Array.from({ length: n }, (_, i) => f(i)));
+    return a;
+  };
+  const meta = { warps: '0.9,0.95,1,1.05,1.1', 'gate/margin_db': 6, 'gate/floor_rise_db_per_frame': 0.01,
+    forget_frames: 2000, warmup_frames: 10, prior_per_frame: 0.5, hysteresis: 0.1,
+    'cmvn/prior_frames': 200, 'cmvn/time_constant_frames': 400 };
+  for (const [k, v] of Object.entries(meta)) c.meta.set(`vtln/${k}`, String(v));
+  c.arrays.set('vtln/cmvn/prior_mean', f32([dim], (i) => 3 - 0.1 * i));
+  c.arrays.set('vtln/cmvn/prior_var', f32([dim], () => 4));
+  c.arrays.set('vtln/gmm/weights', f32([components], () => 1 / components));
+  c.arrays.set('vtln/gmm/means', f32([components, dim], (i) => Math.sin(i)));
+  c.arrays.set('vtln/gmm/variances', f32([components, dim], (i) => 0.5 + (i % 3) * 0.25));
 }
 
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
-  if (process.argv[2] === '--lite') {
-    writeFileSync(process.argv[3], liteModel(process.argv[4] ? readFileSync(process.argv[4]) : undefined));
+  if (process.argv[2] === '--seed') {
+    const [out, ...rest] = process.argv.slice(3);
+    const model = rest.find((a) => a !== '--lite');
+    writeFileSync(out, fuzzSeed(model ? readFileSync(model) : undefined, { lite: rest.includes('--lite') }));
     process.exit(0);
   }
   const out = process.argv[2] ?? 'hostile-models';
