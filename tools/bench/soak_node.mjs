@@ -3,7 +3,9 @@
 // pace (128-sample quanta at 44.1 kHz, as an AudioWorklet delivers them),
 // printing every minute the memory (process RSS, JS heap, WASM memory) and
 // the per-frame cost (mean and 99th percentile of the push time per frame
-// emitted), and counting non-finite outputs. Flat columns are the pass.
+// emitted, wall clock; and the process's CPU time per frame, which a busy
+// machine's preemption does not inflate), and counting non-finite outputs.
+// Flat columns are the pass.
 //
 //   node tools/bench/soak_node.mjs [--minutes 60] [--lookahead 0] [--fast]
 // --fast pushes as fast as it can (the same audio-hours, sooner).
@@ -49,10 +51,10 @@ const wasmMiB = () => {
   return process.memoryUsage().arrayBuffers / 2 ** 20;
 };
 console.log(`soak: ${minutes} min, ${fast ? 'as fast as possible' : 'real time'}, lookahead ${lookahead}, ${what} (${(samples.length / RATE).toFixed(1)} s looped), ${RATE} Hz in ${QUANTUM}-sample pushes`);
-console.log('  min  audio_s   frames  rss_MiB  heap_MiB  buffers_MiB  us/frame(mean)  us/frame(p99)  nonfinite');
+console.log('  min  audio_s   frames  rss_MiB  heap_MiB  buffers_MiB  us/frame(mean)  us/frame(p99)  cpu_us/frame  nonfinite');
 
 let at = 0, frames = 0, nonFinite = 0, audioSeconds = 0;
-let windowCosts = [], windowStart = performance.now();
+let windowCosts = [], windowFrames = 0, windowCpu = process.cpuUsage();
 const start = performance.now();
 const chunk = new Float32Array(QUANTUM);
 function pushQuantum() {
@@ -67,6 +69,7 @@ function pushQuantum() {
   if (out.length) {
     for (const f of out) {
       frames++;
+      windowFrames++;
       for (const v of f.params) if (!Number.isFinite(v)) { nonFinite++; break; }
       for (const v of f.landmarks) if (!Number.isFinite(v)) { nonFinite++; break; }
       if (!Number.isFinite(f.variance)) nonFinite++;
@@ -81,9 +84,12 @@ function report(minute) {
   const sorted = [...windowCosts].sort((a, b) => a - b);
   const mean = sorted.reduce((s, v) => s + v, 0) / Math.max(1, sorted.length);
   const p99 = sorted[Math.floor(0.99 * (sorted.length - 1))] ?? 0;
-  console.log(`  ${String(minute).padStart(3)}  ${audioSeconds.toFixed(0).padStart(7)}  ${String(frames).padStart(7)}  ${(m.rss / 2 ** 20).toFixed(1).padStart(7)}  ${(m.heapUsed / 2 ** 20).toFixed(1).padStart(8)}  ${wasmMiB().toFixed(1).padStart(11)}  ${mean.toFixed(1).padStart(14)}  ${p99.toFixed(1).padStart(13)}  ${nonFinite}`);
+  const cpu = process.cpuUsage(windowCpu);
+  const cpuPerFrame = (cpu.user + cpu.system) / Math.max(1, windowFrames);
+  console.log(`  ${String(minute).padStart(3)}  ${audioSeconds.toFixed(0).padStart(7)}  ${String(frames).padStart(7)}  ${(m.rss / 2 ** 20).toFixed(1).padStart(7)}  ${(m.heapUsed / 2 ** 20).toFixed(1).padStart(8)}  ${wasmMiB().toFixed(1).padStart(11)}  ${mean.toFixed(1).padStart(14)}  ${p99.toFixed(1).padStart(13)}  ${cpuPerFrame.toFixed(1).padStart(12)}  ${nonFinite}`);
   windowCosts = [];
-  windowStart = performance.now();
+  windowFrames = 0;
+  windowCpu = process.cpuUsage();
 }
 
 const quantumMs = (1000 * QUANTUM) / RATE;
