@@ -274,7 +274,7 @@ MfccConfig MfccConfig::load(const io::Container& c, const std::string& prefix) {
     m.highFreq = f.real("high_freq", -kMaxSampleRate, kMaxSampleRate);
     m.vtlnWarp = optional("vtln_warp", 0.5, 2.0, m.vtlnWarp);
     m.vtlnLow = optional("vtln_low", 0.0, kMaxSampleRate, m.vtlnLow);
-    m.vtlnHigh = optional("vtln_high", -kMaxSampleRate, kMaxSampleRate, m.vtlnHigh);
+    m.vtlnHigh = optional("vtln_high", 0.0, kMaxSampleRate, m.vtlnHigh);
     m.numCeps = static_cast<int>(f.integer("num_ceps", 1, kMaxMelBins));
     m.cepstralLifter = f.real("cepstral_lifter", 0.0, 1e6);
     m.useEnergy = f.flag("use_energy");

@@ -84,14 +84,18 @@ export function hostileModels(modelBytes = readFileSync(shippedModel)) {
   return HOSTILE.map(({ change, ...h }) => ({ ...h, bytes: edit(modelBytes, change) }));
 }
 
-// The fuzzers' seed: the shipped model plus a VTLN section (a small reference
-// GMM over 23 log-mel bins), so one file reaches every loader. With `lite`
+// The fuzzers' seed: the shipped model with every MFCC field and a VTLN
+// section (a small reference GMM over 23 log-mel bins), so one file reaches
+// every loader and field. With `lite`
 // the model keeps fewer Viterbi states and support points (rows of alpha and
 // states, blocks of var_mat: still consistent, its GP sums shorter), so a
 // case costs less while every loader and code path is the same.
 export function fuzzSeed(modelBytes = readFileSync(shippedModel), { lite = false, states = 32, support = 48 } = {}) {
   const c = readContainer(modelBytes);
   if (lite) cutModel(c, states, support);
+  // The MFCC fields models saved since the fbank/VTLN work carry (the shipped one predates them).
+  for (const [k, v] of Object.entries({ output: 'mfcc', vtln_warp: 1, vtln_low: 100, vtln_high: 6500 }))
+    if (!c.meta.has(`mfcc/${k}`)) c.meta.set(`mfcc/${k}`, String(v));
   addVtln(c);
   return writeContainer(c);
 }
