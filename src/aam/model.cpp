@@ -207,8 +207,15 @@ AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
     p.meanTexture = f.vector("mean_texture", Extent::exactly(textureSize, "3 x the texture pixels"));
     const io::Array& basis =
         f.array("texture_basis", {Extent::exactly(P, "the parameters"), Extent::exactly(textureSize, "3 x the texture pixels")});
-    p.textureBasis = dequantiseColumns(basis, f.vector("texture_basis_scale", Extent::exactly(P, "the parameters")),
-                                       f.full("texture_basis"));
+    const Eigen::VectorXf scales = f.vector("texture_basis_scale", Extent::exactly(P, "the parameters"));
+    // The basis is its integers times these: a larger scale overflows a float
+    // on the way to a pixel (the renderer then draws Inf). The saver writes peak / 127 > 0.
+    constexpr float kMaxBasisScale = 1e6f;
+    for (Eigen::Index i = 0; i < P; ++i)
+        if (!(scales[i] > 0 && scales[i] <= kMaxBasisScale))
+            f.fail("texture_basis_scale", "element " + std::to_string(i) + " is " + std::to_string(scales[i]) +
+                                              ", outside (0, 1e6]");
+    p.textureBasis = dequantiseColumns(basis, scales, f.full("texture_basis"));
     p.basisBits = basis.dtype == io::DType::I8 ? 8 : 16;
     p.paramVariance = f.vector("param_variance", Extent::exactly(P, "the parameters"));
     if ((p.paramVariance.array() < 0).any()) f.fail("param_variance", "has a negative variance");

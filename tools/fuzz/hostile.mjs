@@ -77,6 +77,10 @@ export const HOSTILE = [
   { name: 'nan-kernel-param', field: 'gp/visual/kernel/log_params',
     what: 'a NaN kernel parameter was accepted',
     change: setArray('gp/visual/kernel/log_params', (v) => { v[0] = NaN; }) },
+  // Found by the fuzzer after the above were fixed (seed 1, case 1473 of the lite seed).
+  { name: 'texture-basis-scale-huge', field: 'aam/texture_basis_scale',
+    what: 'a texture basis scale of -3.4e38: the dequantised basis overflowed to Inf and the renderer drew it',
+    change: setArray('aam/texture_basis_scale', (v) => { v[13] = -3.4028234663852886e38; }) },
 ];
 
 // [{ name, field, what, bytes }] from the model's bytes (default: the shipped model).
