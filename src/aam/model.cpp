@@ -1,6 +1,7 @@
 #include "aam/model.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -212,9 +213,11 @@ AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
     // on the way to a pixel (the renderer then draws Inf). The saver writes peak / 127 > 0.
     constexpr float kMaxBasisScale = 1e6f;
     for (Eigen::Index i = 0; i < P; ++i)
-        if (!(scales[i] > 0 && scales[i] <= kMaxBasisScale))
-            f.fail("texture_basis_scale", "element " + std::to_string(i) + " is " + std::to_string(scales[i]) +
-                                              ", outside (0, 1e6]");
+        if (!(scales[i] > 0 && scales[i] <= kMaxBasisScale)) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%.9g", double(scales[i]));
+            f.fail("texture_basis_scale", "element " + std::to_string(i) + " is " + value + ", outside (0, 1e6]");
+        }
     p.textureBasis = dequantiseColumns(basis, scales, f.full("texture_basis"));
     p.basisBits = basis.dtype == io::DType::I8 ? 8 : 16;
     p.paramVariance = f.vector("param_variance", Extent::exactly(P, "the parameters"));
