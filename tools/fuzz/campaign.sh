@@ -11,7 +11,7 @@
 #                                           the long campaign: CASES cases each (at most SECONDS
 #                                           each), natively and in WASM, from the lite seed
 # Builds first: tools/build.sh asan and tools/build.sh wasm. Saves any failing
-# file under build/fuzz-findings/. Exit status 1 on any crash, hang (> 10 s),
+# file under build/fuzz-findings/. Exit status 1 on any crash, hang (> 10 s CPU),
 # silent NaN or out-of-memory.
 set -euo pipefail
 cd "$(dirname "$0")/../.."

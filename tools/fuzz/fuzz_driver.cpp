@@ -8,13 +8,14 @@
 //                     [--save-dir DIR] [--replay FILE...]
 //
 // Prints a tally (cases, refused, loaded, runtime errors, silent NaN,
-// out-of-memory, slow cases over 10 s, distinct refusal messages, peak
+// out-of-memory, slow cases over 10 s of CPU time, distinct refusal messages, peak
 // memory) and exits 1 if any case was a silent NaN, ran out of memory or
-// took over 10 s. A crash ends the process with the case's number printed
+// took over 10 s of CPU time. A crash ends the process with the case's number printed
 // first (and the file saved with --save-dir), so `--first I --cases 1`
 // replays it.
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -149,9 +150,11 @@ int main(int argc, char** argv) {
 #ifndef __EMSCRIPTEN__
         alarm(120);
 #endif
-        const auto t0 = Clock::now();
+        // The case's own CPU time: on a busy machine (or niced) its wall time
+        // measures the neighbours. In WASM, clock() is wall time.
+        const std::clock_t t0 = std::clock();
         const mp::fuzz::Outcome o = mp::fuzz::exercise(g_bytes.data(), g_bytes.size());
-        const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double dt = double(std::clock() - t0) / CLOCKS_PER_SEC;
 #ifndef __EMSCRIPTEN__
         alarm(0);
 #endif
