@@ -126,7 +126,9 @@ TEST(Hostile, WarpRefusesOutOfRangeTrianglesAndHugeWork) {
     std::vector<aam::Triangle> many(64, aam::Triangle{0, 1, 2});
     EXPECT_NE(refusal([&] { aam::PiecewiseAffineWarp(wide, many, 4096, 4096); }).find("bounding boxes"),
               std::string::npos);
-    EXPECT_NO_THROW(aam::PiecewiseAffineWarp(wide, {{0, 1, 2}}, 64, 64));  // huge but finite: clamped, no UB
+    // Huge but finite: clamped, no UB (the sanitizer build checks); refused as covering no pixel.
+    EXPECT_NE(refusal([&] { aam::PiecewiseAffineWarp(wide, {{0, 1, 2}}, 64, 64); }).find("covers no texture pixel"),
+              std::string::npos);
 }
 
 // The shipped model through the fuzzer's own mutations: a few hundred here

@@ -160,13 +160,13 @@ TEST(Gmm, SavesLoadsAndRefusesMalformedFilesNamingTheArray) {
     expectRefused(with("weights", w), "vtln/gmm/weights: they sum to");
     w[0] = 0.0f;
     expectRefused(with("weights", w), "vtln/gmm/weights: entry 0");
-    expectRefused(with("weights", Eigen::MatrixXf::Constant(3, 2, 0.2f)), "vtln/gmm/weights: 2-D");
+    expectRefused(with("weights", Eigen::MatrixXf::Constant(3, 2, 0.2f)), "'vtln/gmm/weights' is 3 x 2: expected a 1-D array");
     mp::io::Container missing("test");
     g.save(missing, "other");
     expectRefused(missing, "vtln/gmm/weights");
     mp::io::Container huge = box;
-    huge.putMatrix("vtln/gmm/means", Eigen::MatrixXf::Zero(1, 5000));
-    expectRefused(huge, "vtln/gmm/means: size 5000");
+    huge.putMatrix("vtln/gmm/means", Eigen::MatrixXf::Zero(3, 5000));
+    expectRefused(huge, "'vtln/gmm/means' has 5000 columns");
 }
 
 }  // namespace

@@ -84,7 +84,8 @@ TEST(Synth, StreamingWithWholeUtteranceLookaheadEqualsOfflineA) {
     const SynthResult offline =
         mp::synth::synthesize(shippedModel(), a.samples.data(), a.samples.size(), a.sampleRate, opt);
     for (const std::vector<size_t>& chunks : {std::vector<size_t>{1000}, {1, 128, 4096, 1000, 7}}) {
-        const Streamed s = stream(shippedModel(), a, 1000, 10, chunks);
+        // The largest look-ahead allowed (250 frames, 10 s) covers the held-out utterance.
+        const Streamed s = stream(shippedModel(), a, mp::synth::kMaxLookahead, 10, chunks);
         ASSERT_EQ(s.params.rows(), offline.params.rows());
         EXPECT_LE((s.params - offline.params).cwiseAbs().maxCoeff(), 1e-5f);
     }
