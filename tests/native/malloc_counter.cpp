@@ -6,14 +6,14 @@
 namespace {
 std::atomic<bool> gArmed{false};
 std::atomic<long> gMallocs{0};
-#if defined(__GLIBC__)
+#if defined(MP_COUNT_MALLOCS)
 void count() {
     if (gArmed.load(std::memory_order_relaxed)) gMallocs.fetch_add(1, std::memory_order_relaxed);
 }
 #endif
 }  // namespace
 
-#if defined(__GLIBC__)
+#if defined(MP_COUNT_MALLOCS)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
