@@ -12,6 +12,7 @@
 #include "learn/encoder.hpp"
 #include "learn/regressors.hpp"
 #include "learn/trainer.hpp"
+#include "nn_test_util.hpp"
 
 using mp::learn::Encoder;
 using mp::learn::Sample;
@@ -20,6 +21,7 @@ using mp::nn::Frames;
 using mp::nn::Layer;
 using mp::nn::Network;
 using mp::nn::Spec;
+using mp::test::randomise;
 
 namespace {
 
@@ -29,17 +31,6 @@ Frames noise(Eigen::Index T, Eigen::Index D, uint64_t seed, float sigma = 1) {
     Frames x(T, D);
     for (Eigen::Index k = 0; k < x.size(); ++k) x.data()[k] = n(rng);
     return x;
-}
-
-void randomise(Network& net, uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<float> n(0, 1);
-    for (int i = 0; i < net.convCount(); ++i) {
-        auto& c = net.conv(i);
-        const float s = 1.f / std::sqrt(float(c.weights.cols()));
-        for (Eigen::Index k = 0; k < c.weights.size(); ++k) c.weights.data()[k] = s * n(rng);
-        for (Eigen::Index k = 0; k < c.bias.size(); ++k) c.bias[k] = 0.1f * n(rng);
-    }
 }
 
 float maxDiff(const Frames& a, const Frames& b) { return (a - b).cwiseAbs().maxCoeff(); }

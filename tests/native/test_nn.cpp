@@ -13,6 +13,7 @@
 #include "nn/network.hpp"
 #include "nn/streaming.hpp"
 #include "malloc_counter.hpp"
+#include "nn_test_util.hpp"
 #include "video_test_util.hpp"
 
 using mp::nn::Frames;
@@ -20,6 +21,7 @@ using mp::nn::Layer;
 using mp::nn::Network;
 using mp::nn::Spec;
 using mp::nn::StreamingNetwork;
+using mp::test::randomise;
 
 namespace {
 
@@ -40,18 +42,6 @@ Spec specOf(int inputs, std::vector<Layer> layers, int future = 0) {
     s.future = future;
     s.layers = std::move(layers);
     return s;
-}
-
-// Weights ~ N(0, 1 / fan-in), biases ~ N(0, 0.1^2): activations stay O(1).
-void randomise(Network& net, uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<float> n(0, 1);
-    for (int i = 0; i < net.convCount(); ++i) {
-        auto& c = net.conv(i);
-        const float s = 1.f / std::sqrt(float(c.weights.cols()));
-        for (Eigen::Index k = 0; k < c.weights.size(); ++k) c.weights.data()[k] = s * n(rng);
-        for (Eigen::Index k = 0; k < c.bias.size(); ++k) c.bias[k] = 0.1f * n(rng);
-    }
 }
 
 Frames randomFrames(Eigen::Index T, Eigen::Index D, uint64_t seed) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "bench_networks.hpp"
 #include "learn/trainer.hpp"
 
 namespace {
@@ -30,15 +31,8 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(1);
     auto data = std::make_shared<std::vector<mp::learn::Sample>>();
     for (int i = 0; i < sequences; ++i) data->push_back({noise(T, D, rng), noise(T, O, rng), {}});
-    struct Case {
-        const char* name;
-        mp::nn::Spec spec;
-    };
-    const Case cases[] = {{"tcn C=64 B=5 F=4", mp::nn::tcnSpec(D, 64, 5, O, 3, 4)},
-                          {"tcn C=128 B=5 F=4", mp::nn::tcnSpec(D, 128, 5, O, 3, 4)},
-                          {"mlp 2x256 P=12 F=8", mp::nn::mlpSpec(D, 12, 8, {256, 256}, O)}};
     std::printf("%-20s %10s %16s %16s\n", "network", "params", "frames/s 1 thr", "frames/s 2 thr");
-    for (const Case& c : cases) {
+    for (const auto& c : mp::bench::benchNetworks(D, O)) {
         double fps[2];
         for (int threads : {1, 2}) {
             mp::learn::Encoder enc(c.spec, {0.1, 1e-2, 1, threads});

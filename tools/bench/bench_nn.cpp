@@ -9,6 +9,7 @@
 #include <malloc.h>
 #endif
 
+#include "bench_networks.hpp"
 #include "nn/streaming.hpp"
 
 namespace {
@@ -27,15 +28,8 @@ int main() {
 #endif
     using mp::nn::Frames;
     const int D = 40, O = 16, T = 300;
-    struct Case {
-        const char* name;
-        mp::nn::Spec spec;
-    };
-    const Case cases[] = {{"tcn C=64 B=5 F=4", mp::nn::tcnSpec(D, 64, 5, O, 3, 4)},
-                          {"tcn C=128 B=5 F=4", mp::nn::tcnSpec(D, 128, 5, O, 3, 4)},
-                          {"mlp 2x256 P=12 F=8", mp::nn::mlpSpec(D, 12, 8, {256, 256}, O)}};
     std::printf("%-20s %10s %9s %14s %14s\n", "network", "MACs/frame", "params", "offline us/fr", "stream us/fr");
-    for (const Case& c : cases) {
+    for (const auto& c : mp::bench::benchNetworks(D, O)) {
         mp::nn::Network net(c.spec);
         // Weights do not change the cost; small ones keep the activations finite.
         for (int i = 0; i < net.convCount(); ++i) net.conv(i).weights.setConstant(0.01f);
