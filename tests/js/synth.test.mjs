@@ -197,7 +197,7 @@ test('bad PCM and sample rates are clear Errors, and the synthesiser still works
   withNan.dispose();
 
   for (const bad of [{ lookahead: -1 }, { lookahead: 1.5 }, { iterations: NaN }])
-    assert.throws(() => synth.stream(bad), /must be a whole number >= 0/);
+    assert.throws(() => synth.stream(bad), /must be a whole number in 0\.\.\d+, got/);
 
   const flushed = synth.stream();
   flushed.push(samples, sampleRate);
