@@ -1,68 +1,20 @@
-// The WASM container parser against containers written here from the byte
-// layout documented in src/io/container.cpp, and against malformed bytes:
+// The WASM container parser against containers written in JS from the byte
+// layout documented in src/io/container.cpp (tools/fuzz/container.mjs, the
+// fuzzer's writer), and against malformed bytes:
 // those must give a JS Error naming the problem, never a crash.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
+import { writeContainer } from '../../tools/fuzz/container.mjs';
 import { core } from './helpers.mjs';
 
-const CRC_TABLE = Uint32Array.from({ length: 256 }, (_, n) => {
-  let c = n;
-  for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
-  return c >>> 0;
-});
-function crc32(bytes) {
-  let c = 0xffffffff;
-  for (const b of bytes) c = CRC_TABLE[(c ^ b) & 0xff] ^ (c >>> 8);
-  return (c ^ 0xffffffff) >>> 0;
-}
-
-const DTYPES = { f32: 5, i32: 4, u8: 1 };
-
-// Serialises { meta, arrays: [{ name, dtype, shape, bytes }] } (meta and
-// arrays in sorted order, as the C++ writer does).
-function writeContainer({ meta, arrays }) {
-  const parts = [];
-  let size = 0;
-  const push = (u8) => { parts.push(u8); size += u8.length; };
-  const u32 = (v) => { const b = new Uint8Array(4); new DataView(b.buffer).setUint32(0, v, true); push(b); };
-  const u64 = (v) => { const b = new Uint8Array(8); new DataView(b.buffer).setBigUint64(0, BigInt(v), true); push(b); };
-  const str = (s) => { const b = new TextEncoder().encode(s); u32(b.length); push(b); };
-  const keys = Object.keys(meta).sort();
-  u32(keys.length);
-  for (const k of keys) { str(k); str(meta[k]); }
-  u32(arrays.length);
-  for (const a of [...arrays].sort((x, y) => (x.name < y.name ? -1 : 1))) {
-    str(a.name);
-    push(Uint8Array.of(DTYPES[a.dtype], a.shape.length, 0, 0));
-    a.shape.forEach(u64);
-    u64(a.bytes.length);
-    push(new Uint8Array((8 - ((32 + size) % 8)) % 8));  // data aligned to 8 in the file
-    push(a.bytes);
-  }
-  const payload = new Uint8Array(size);
-  let at = 0;
-  for (const p of parts) { payload.set(p, at); at += p.length; }
-
-  const file = new Uint8Array(32 + payload.length);
-  const view = new DataView(file.buffer);
-  file.set([0x4d, 0x50, 0x43, 0x46, 0x0d, 0x0a, 0x1a, 0x0a]);  // "MPCF\r\n\x1a\n"
-  view.setUint32(8, 1, true);  // format version
-  view.setUint32(12, 0, true);  // flags
-  view.setBigUint64(16, BigInt(payload.length), true);
-  view.setUint32(24, crc32(payload), true);
-  view.setUint32(28, crc32(file.subarray(0, 28)), true);
-  file.set(payload, 32);
-  return file;
-}
-
 const sample = writeContainer({
-  meta: { kind: 'test-model', kind_version: '3', note: 'GRID s1 (CC BY 4.0)' },
-  arrays: [
-    { name: 'aam/mean_shape', dtype: 'f32', shape: [2, 68], bytes: new Uint8Array(2 * 68 * 4).fill(7) },
-    { name: 'ids', dtype: 'i32', shape: [5], bytes: new Uint8Array(20) },
-    { name: 'blob', dtype: 'u8', shape: [3], bytes: Uint8Array.of(1, 2, 3) },
-  ],
+  meta: new Map(Object.entries({ kind: 'test-model', kind_version: '3', note: 'GRID s1 (CC BY 4.0)' })),
+  arrays: new Map([
+    ['aam/mean_shape', { dtype: 'f32', shape: [2, 68], bytes: new Uint8Array(2 * 68 * 4).fill(7) }],
+    ['ids', { dtype: 'i32', shape: [5], bytes: new Uint8Array(20) }],
+    ['blob', { dtype: 'u8', shape: [3], bytes: Uint8Array.of(1, 2, 3) }],
+  ]),
 });
 
 test('inspectContainer reads metadata and array headers of a valid container', async () => {
