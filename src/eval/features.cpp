@@ -7,6 +7,19 @@
 
 namespace mp::eval {
 
+Eigen::MatrixXd contextWindows(const Eigen::MatrixXd& frames, int past, int future) {
+    if (past < 0 || future < 0) throw std::invalid_argument("contextWindows: past and future must be >= 0");
+    const Eigen::Index T = frames.rows(), D = frames.cols();
+    const int width = past + 1 + future;
+    Eigen::MatrixXd out(T, D * width);
+    for (Eigen::Index t = 0; t < T; ++t)
+        for (int k = 0; k < width; ++k) {
+            const Eigen::Index s = std::min<Eigen::Index>(std::max<Eigen::Index>(t - past + k, 0), T - 1);
+            out.block(t, k * D, 1, D) = frames.row(s);
+        }
+    return out;
+}
+
 Standardiser::Standardiser(const std::vector<Eigen::MatrixXd>& training) {
     const Eigen::MatrixXd all = stats::stackRows(training);
     if (all.rows() == 0) throw std::invalid_argument("Standardiser: no training frames");

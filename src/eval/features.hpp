@@ -1,15 +1,14 @@
 #pragma once
-// Feature helpers shared by the methods: context windows of audio frames
-// (the same as the SGPLVM back-constraint's, gp::contextWindows),
+// Feature helpers shared by the methods: context windows of audio frames,
 // per-dimension standardisation, and position + velocity stacking.
 #include <Eigen/Core>
 #include <vector>
 
-#include "gp/mlp.hpp"
-
 namespace mp::eval {
 
-using gp::contextWindows;
+// Row t = [y_{t-past}, ..., y_t, ..., y_{t+future}] of one sequence (frames
+// beyond its ends repeat the first/last frame), oldest first.
+Eigen::MatrixXd contextWindows(const Eigen::MatrixXd& frames, int past, int future);
 
 // Per-dimension z-scoring with statistics of the training data. Constant
 // dimensions keep scale 1 (they map to 0).

@@ -3,7 +3,6 @@ target_sources(mp_core PRIVATE
   kernel.cpp
   gp_likelihood.cpp
   optimize.cpp
-  mlp.cpp
   dynamics.cpp
   sgplvm.cpp
   predictor.cpp

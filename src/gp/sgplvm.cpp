@@ -73,17 +73,13 @@ Objective guarded(const SgplvmObjective& obj) {
 void SgplvmConfig::validate() const {
     require(latentDim >= 1, "latentDim must be >= 1");
     require(approx == Approx::Exact || numInducing >= 1, "numInducing must be >= 1 for a sparse GP");
-    require(mlpHidden >= 1, "mlpHidden must be >= 1");
-    require(past >= 0 && future >= 0, "past and future must be >= 0");
-    require(mlpWeightDecay >= 0.0, "mlpWeightDecay must be >= 0");
-    require(mlpInitIterations >= 0 && maxIterations >= 0, "iteration counts must be >= 0");
+    require(maxIterations >= 0, "maxIterations must be >= 0");
     require(dynamicsNoiseVar > 0.0, "dynamicsNoiseVar must be > 0");
     require(dynamicsWeight >= 0.0, "dynamicsWeight must be >= 0");
     require(!dynamics || approx == Approx::Exact || dynamicsInducing >= 1, "dynamicsInducing must be >= 1");
 }
 
-SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
-                          const SgplvmConfig& cfg) {
+SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs) {
     if (audioSeqs.empty()) throw std::invalid_argument("SGPLVM: no training sequences");
     if (audioSeqs.size() != visualSeqs.size())
         throw std::invalid_argument("SGPLVM: " + std::to_string(audioSeqs.size()) + " audio but " +
@@ -108,10 +104,6 @@ SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const s
     d.visualMean = Z.colwise().mean();
     d.Y = Y.rowwise() - d.audioMean;
     d.Z = Z.rowwise() - d.visualMean;
-    // The back-constraint sees the uncentred frames: the synthesiser feeds it the same.
-    d.U.resize(Y.rows(), Y.cols() * (cfg.past + 1 + cfg.future));
-    for (const SequenceSpan& s : d.spans)
-        d.U.middleRows(s.start, s.length) = contextWindows(Y.middleRows(s.start, s.length), cfg.past, cfg.future);
     d.transitions = makeTransitions(d.spans, start);
     return d;
 }
@@ -146,10 +138,7 @@ Vec SgplvmObjective::pack(const SgplvmParams& p) const {
     std::vector<double> v;
     auto put = [&](const double* x, Eigen::Index n) { v.insert(v.end(), x, x + n); };
     auto putVec = [&](const Vec& x) { put(x.data(), x.size()); };
-    if (cfg_.backConstraint)
-        putVec(p.mlp.params());
-    else
-        put(p.X.data(), p.X.size());
+    if (cfg_.learnLatent) put(p.X.data(), p.X.size());
     if (sparse(cfg_.approx)) {
         put(p.audio.inducing.data(), p.audio.inducing.size());
         if (!cfg_.sharedInducing) put(p.visual.inducing.data(), p.visual.inducing.size());
@@ -178,10 +167,7 @@ void SgplvmObjective::unpack(const Vec& theta, SgplvmParams& p) const {
         o += n;
         return Vec(theta.segment(o - n, n));
     };
-    if (cfg_.backConstraint)
-        p.mlp.setParams(takeVec(p.mlp.numParams()));
-    else
-        take(p.X.data(), p.X.size());
+    if (cfg_.learnLatent) take(p.X.data(), p.X.size());
     if (sparse(cfg_.approx)) {
         take(p.audio.inducing.data(), p.audio.inducing.size());
         if (cfg_.sharedInducing)
@@ -200,14 +186,23 @@ void SgplvmObjective::unpack(const Vec& theta, SgplvmParams& p) const {
     }
 }
 
-Mat SgplvmObjective::latent(const SgplvmParams& p) const { return cfg_.backConstraint ? p.mlp.forward(data_.U) : p.X; }
-
 double SgplvmObjective::evaluate(const Vec& theta, Vec* grad, Terms* terms) const {
     SgplvmParams p = shape_;
     unpack(theta, p);
-    const Mat X = latent(p);
+    return evaluate(p, grad, nullptr, terms);
+}
+
+// f = -(audio + visual + w dynamics) at p, its latent points included; with
+// `grad`, the gradient wrt the packed parameters (X's part only when the
+// latent is learnt); with `dX`, the gradient wrt X.
+double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Terms* terms) const {
+    const Mat& X = p.X;
+    if (X.rows() != data_.Y.rows() || X.cols() != cfg_.latentDim)
+        throw std::invalid_argument("SgplvmObjective: the latent points are " + std::to_string(X.rows()) + " x " +
+                                    std::to_string(X.cols()) + ", expected " + std::to_string(data_.Y.rows()) +
+                                    " x " + std::to_string(cfg_.latentDim));
     GpGradient gA, gZ, gD;
-    const bool wantGrad = grad != nullptr;
+    const bool wantGrad = grad || dX;
     Terms t;
     t.audio = gpLogLikelihood(p.audio.kernel, p.audio.logBeta, X, data_.Y, cfg_.approx, p.audio.inducing,
                               wantGrad ? &gA : nullptr);
@@ -217,23 +212,17 @@ double SgplvmObjective::evaluate(const Vec& theta, Vec* grad, Terms* terms) cons
     if (cfg_.dynamics)
         t.dynamics = dynamicsLogPrior(p.dyn.kernel, p.dyn.logBeta, X, data_.transitions, dynamicsApprox(cfg_),
                                       p.dyn.inducing, wantGrad ? &dXdyn : nullptr, wantGrad ? &gD : nullptr);
-    if (cfg_.backConstraint) t.weightPrior = -0.5 * cfg_.mlpWeightDecay * p.mlp.weightSquaredNorm();
     if (terms) *terms = t;
     const double w = cfg_.dynamicsWeight;
-    const double f = -(t.audio + t.visual + w * t.dynamics + t.weightPrior);
+    const double f = -(t.audio + t.visual + w * t.dynamics);
+    if (!wantGrad) return f;
+    const Mat dLdX = gA.dX + gZ.dX + w * dXdyn;  // of the log posterior
+    if (dX) *dX = -dLdX;
     if (!grad) return f;
 
     // Assemble the gradient in a parameter-shaped struct, then pack it (negated).
     SgplvmParams G = p;
-    const Mat dX = gA.dX + gZ.dX + w * dXdyn;
-    if (cfg_.backConstraint) {
-        Vec dW = Vec::Zero(p.mlp.numParams());
-        p.mlp.backward(data_.U, dX, dW);
-        p.mlp.addWeightDecayGrad(-cfg_.mlpWeightDecay, dW);
-        G.mlp.setParams(dW);
-    } else {
-        G.X = dX;
-    }
+    if (cfg_.learnLatent) G.X = dLdX;
     if (sparse(cfg_.approx)) {
         G.audio.inducing = gA.dXu;
         G.visual.inducing = gZ.dXu;
@@ -252,6 +241,12 @@ double SgplvmObjective::evaluate(const Vec& theta, Vec* grad, Terms* terms) cons
     return f;
 }
 
+double SgplvmObjective::latentGradient(const SgplvmParams& p, const Mat& X, Mat& dX) const {
+    SgplvmParams at = p;
+    at.X = X;
+    return evaluate(at, nullptr, &dX, nullptr);
+}
+
 double SgplvmObjective::operator()(const Vec& theta, Vec& grad) const { return evaluate(theta, &grad, nullptr); }
 
 SgplvmObjective::Terms SgplvmObjective::terms(const Vec& theta) const {
@@ -263,55 +258,49 @@ SgplvmObjective::Terms SgplvmObjective::terms(const Vec& theta) const {
 // ---- Training ----------------------------------------------------------------
 
 SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
-                        const SgplvmConfig& cfg, const IterationCallback& callback, std::function<double()> clock) {
+                        const SgplvmConfig& cfg, const Mat& X0, const SgplvmParams* warmStart,
+                        const IterationCallback& callback, std::function<double()> clock) {
     cfg.validate();
     keepFreedMemoryForReuse();
     SgplvmModel m;
     m.config = cfg;
-    m.data = makeSgplvmData(audioSeqs, visualSeqs, cfg);
+    m.data = makeSgplvmData(audioSeqs, visualSeqs);
     const SgplvmData& d = m.data;
     const int N = static_cast<int>(d.Y.rows()), q = cfg.latentDim;
-    Rng rng(cfg.seed);
+    if (X0.size() && (X0.rows() != N || X0.cols() != q))
+        throw std::invalid_argument("SGPLVM: the initial latent points are " + std::to_string(X0.rows()) + " x " +
+                                    std::to_string(X0.cols()) + ", the data have " + std::to_string(N) +
+                                    " frames and q = " + std::to_string(q));
+    if (X0.size() && !X0.allFinite()) throw std::invalid_argument("SGPLVM: the initial latent points contain NaN/Inf");
+    if (!cfg.learnLatent && !X0.size())
+        throw std::invalid_argument("SGPLVM: a latent held fixed must be given");
 
-    const Mat X0 = pcaLatentInit(d.Y, d.Z, q);
     SgplvmParams& p = m.params;
-    Mat X = X0;
-    if (cfg.backConstraint) {
-        // Fit g to the initial latent so the joint optimisation starts from it.
-        p.mlp = Mlp(static_cast<int>(d.U.cols()), cfg.mlpHidden, q);
-        p.mlp.initRandom(rng.next());
-        Mlp probe = p.mlp;
-        const Objective fit = [&](const Vec& w, Vec& g) {
-            probe.setParams(w);
-            const Mat R = probe.forward(d.U) - X0;
-            g.setZero();
-            probe.backward(d.U, R, g);
-            probe.addWeightDecayGrad(cfg.mlpWeightDecay, g);
-            return 0.5 * R.squaredNorm() + 0.5 * cfg.mlpWeightDecay * probe.weightSquaredNorm();
-        };
-        OptimizeOptions o;
-        o.maxIterations = cfg.mlpInitIterations;
-        p.mlp.setParams(minimize(fit, p.mlp.params(), o).x);
-        X = p.mlp.forward(d.U);
-    }
-    p.X = X;
-    p.audio = observationGp(d.Y, q);
-    p.visual = observationGp(d.Z, q);
-    if (sparse(cfg.approx)) {
-        const int M = std::min(cfg.numInducing, N);
-        p.audio.inducing = gatherRows(X, rng.sample(N, M));
-        p.visual.inducing = cfg.sharedInducing ? p.audio.inducing : gatherRows(X, rng.sample(N, M));
-    }
-    if (cfg.dynamics) {
-        p.dyn.kernel.addRbf(q, false, 1.0, 1.0).addLinear(q, false, 1.0).addBias(0.1);
-        p.dyn.logBeta = -std::log(cfg.dynamicsNoiseVar);
-        const int T = static_cast<int>(d.transitions.from.size());
-        if (sparse(dynamicsApprox(cfg)) && T > 0) {
-            std::vector<int> rows;
-            for (int i : rng.sample(T, std::min(cfg.dynamicsInducing, T))) rows.push_back(d.transitions.from[i]);
-            p.dyn.inducing = gatherRows(X, rows);
+    if (warmStart) {
+        p = *warmStart;
+    } else {
+        Rng rng(cfg.seed);
+        const Mat X = X0.size() ? X0 : pcaLatentInit(d.Y, d.Z, q);
+        p.audio = observationGp(d.Y, q);
+        p.visual = observationGp(d.Z, q);
+        if (sparse(cfg.approx)) {
+            const int M = std::min(cfg.numInducing, N);
+            p.audio.inducing = gatherRows(X, rng.sample(N, M));
+            p.visual.inducing = cfg.sharedInducing ? p.audio.inducing : gatherRows(X, rng.sample(N, M));
         }
+        if (cfg.dynamics) {
+            p.dyn.kernel.addRbf(q, false, 1.0, 1.0).addLinear(q, false, 1.0).addBias(0.1);
+            p.dyn.logBeta = -std::log(cfg.dynamicsNoiseVar);
+            const int T = static_cast<int>(d.transitions.from.size());
+            if (sparse(dynamicsApprox(cfg)) && T > 0) {
+                std::vector<int> rows;
+                for (int i : rng.sample(T, std::min(cfg.dynamicsInducing, T))) rows.push_back(d.transitions.from[i]);
+                p.dyn.inducing = gatherRows(X, rows);
+            }
+        }
+        p.X = X;
     }
+    if (X0.size()) p.X = X0;
 
     const SgplvmObjective obj(d, cfg, p);
     OptimizeOptions o;
@@ -322,8 +311,7 @@ SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std
     };
     m.optimisation = minimize(guarded(obj), obj.pack(p), o);
     obj.unpack(m.optimisation.x, p);
-    m.X = obj.latent(p);
-    p.X = m.X;
+    m.X = p.X;
     return m;
 }
 

@@ -1,9 +1,13 @@
 #pragma once
 // Training of the shared GP-LVM of Deena & Galata: one latent X (N x q) shared
 // by a GP to the audio features Y and a GP to the visual features Z (eq. 8),
-// X = g(Y_window; W) through an MLP back-constraint from audio (eqs. 4-5), and
-// GPDM dynamics on X within each training sequence (eq. 7). The GPs are exact
-// or sparse (DTC/FITC with M inducing points) so N = 30,000 frames is affordable.
+// and GPDM dynamics on X within each training sequence (eq. 7). The GPs are
+// exact or sparse (DTC/FITC with M inducing points) so N = 30,000 frames is
+// affordable. The latent points are either free parameters of the objective
+// (the GP-LVM proper, started from PCA of both views or from given points) or
+// given and held fixed: the back-constraint X = g(audio) of eqs. 4-5 is an
+// encoder network trained natively (src/learn) through latentGradient(), and
+// the GPs are then fitted to its output.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -12,7 +16,6 @@
 
 #include "gp/dynamics.hpp"
 #include "gp/gp_likelihood.hpp"
-#include "gp/mlp.hpp"
 #include "gp/optimize.hpp"
 
 namespace mp::gp {
@@ -22,15 +25,7 @@ struct SgplvmConfig {
     Approx approx = Approx::Fitc;     // for both observation GPs
     int numInducing = 200;            // M per observation GP
     bool sharedInducing = false;      // one inducing set for the audio and visual GPs
-    // Back-constraint from audio: window of past/future frames around frame t.
-    // Default 3 past + 1 future: 200 ms of context (coarticulation spans
-    // neighbouring phones) while the live latency stays one frame (40 ms at 25 fps).
-    bool backConstraint = true;
-    int mlpHidden = 30;
-    int past = 3;
-    int future = 1;
-    double mlpWeightDecay = 1e-2;     // Gaussian prior on the MLP weights
-    int mlpInitIterations = 300;      // SCG iterations fitting g to the initial latent
+    bool learnLatent = true;          // false: the latent points are given and held fixed
     // GPDM dynamics; the same approximation as the observation GPs (exact when
     // approx is exact), kernel RBF + linear + bias with a fixed noise variance:
     // learning it lets X shrink without bound (the usual GPDM degeneracy).
@@ -52,27 +47,24 @@ struct GpComponent {
     Mat inducing;  // empty for the exact GP
 };
 
-// Everything the joint optimisation moves.
+// Everything the joint optimisation moves (X only when the latent is learnt).
 struct SgplvmParams {
-    Mat X;    // free latent points (used without a back-constraint)
-    Mlp mlp;  // back-constraint (used with one)
+    Mat X;
     GpComponent audio, visual, dyn;
 };
 
 // Training data in the form the objective needs.
 struct SgplvmData {
     Mat Y, Z;     // centred audio and visual features, N x Dy, N x Dz
-    Mat U;        // back-constraint inputs (context windows of Y), N x (past+1+future) Dy
     Transitions transitions;
     std::vector<SequenceSpan> spans;
     Eigen::RowVectorXd audioMean, visualMean;
 };
 
-SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
-                          const SgplvmConfig& cfg);
+SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs);
 
 // The negative log posterior of the parameters on a flat vector, with its
-// gradient (the gradient wrt X is pushed through the MLP to W).
+// gradient.
 class SgplvmObjective {
 public:
     SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape);
@@ -80,16 +72,19 @@ public:
     Vec pack(const SgplvmParams& p) const;
     void unpack(const Vec& theta, SgplvmParams& p) const;  // p must have the shape given at construction
     double operator()(const Vec& theta, Vec& grad) const;
-    // Latent points implied by the parameters.
-    Mat latent(const SgplvmParams& p) const;
+    // The objective at the GP parameters of `p` and the latent points X
+    // (N x q), with its gradient wrt X in dX: what trains an encoder whose
+    // output is X.
+    double latentGradient(const SgplvmParams& p, const Mat& X, Mat& dX) const;
 
     struct Terms {
-        double audio = 0, visual = 0, dynamics = 0, weightPrior = 0;
+        double audio = 0, visual = 0, dynamics = 0;
     };
     Terms terms(const Vec& theta) const;  // log-likelihood terms (not negated)
 
 private:
     double evaluate(const Vec& theta, Vec* grad, Terms* terms) const;
+    double evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Terms* terms) const;
     const SgplvmData& data_;
     SgplvmConfig cfg_;
     SgplvmParams shape_;
@@ -104,13 +99,15 @@ struct SgplvmModel {
     OptimizeResult optimisation;
 };
 
-// Initialises (PCA of the per-view normalised [Y Z], then fits the MLP to it),
-// then optimises everything jointly. Seeded: the same inputs and seed give a
-// bit-identical model. `callback` sees every accepted iteration of the joint
-// optimisation; `clock` (seconds) enables elapsed/ETA (steady_clock if unset).
+// Starts from the latent points `X0` (N x q, the sequences' frames in order;
+// empty: PCA of the per-view normalised [Y Z]) and, unless `warmStart` gives
+// them, fresh GPs with inducing points drawn from X0; then optimises the GPs
+// (and X when cfg.learnLatent) jointly. Seeded: the same inputs and seed give
+// a bit-identical model. `callback` sees every accepted iteration; `clock`
+// (seconds) enables elapsed/ETA (steady_clock if unset).
 SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
-                        const SgplvmConfig& cfg, const IterationCallback& callback = {},
-                        std::function<double()> clock = {});
+                        const SgplvmConfig& cfg, const Mat& X0 = {}, const SgplvmParams* warmStart = nullptr,
+                        const IterationCallback& callback = {}, std::function<double()> clock = {});
 
 // PCA initialisation of the latent points (exposed for tests and tools).
 Mat pcaLatentInit(const Mat& Y, const Mat& Z, int q);

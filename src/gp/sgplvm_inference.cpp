@@ -33,9 +33,6 @@ SgplvmInference SgplvmInference::fromModel(const SgplvmModel& m, int numStates) 
         inf.dyn_ = GpPredictor::make(p.dyn.kernel, p.dyn.logBeta, gatherRows(m.X, d.transitions.from),
                                      gatherRows(m.X, d.transitions.to), cfg.approx, p.dyn.inducing,
                                      Eigen::RowVectorXd::Zero(cfg.latentDim));
-    if (cfg.backConstraint) inf.mlp_ = p.mlp;
-    inf.past_ = cfg.past;
-    inf.future_ = cfg.future;
     const int N = static_cast<int>(m.X.rows());
     Rng rng(cfg.seed ^ kStateSeedSalt);
     inf.states_ = gatherRows(m.X, rng.sample(N, std::min(numStates, N)));
@@ -46,7 +43,6 @@ SgplvmInference SgplvmInference::fromModel(const SgplvmModel& m, int numStates) 
 void SgplvmInference::prepare() {
     wsAudio_.resize(audio_);
     wsVisual_.resize(visual_);
-    hidden_.resize(mlp_.hidden());
     const Eigen::Index K = states_.rows();
     stateAudioMean_.resize(K, audioDim());
     stateAudioVar_.resize(K);
@@ -86,14 +82,6 @@ void SgplvmInference::checkRows(const Mat& X, const Mat& Ystar) const {
                                     std::to_string(X.cols()) + ") and audio (" + std::to_string(Ystar.rows()) + " x " +
                                     std::to_string(Ystar.cols()) + ") do not match the model (q = " +
                                     std::to_string(latentDim()) + ", audio dim = " + std::to_string(audioDim()) + ")");
-}
-
-void SgplvmInference::encode(const ConstRowRef& window, RowRef x) const {
-    if (!hasBackConstraint()) throw std::logic_error("SgplvmInference: the model was trained without a back-constraint");
-    if (window.size() != mlp_.inputs() || x.size() != latentDim())
-        throw std::invalid_argument("SgplvmInference::encode: window must have " + std::to_string(mlp_.inputs()) +
-                                    " values and x " + std::to_string(latentDim()));
-    mlp_.forwardOne(window, hidden_, x);
 }
 
 double SgplvmInference::predictVisual(const ConstRowRef& x, RowRef z, bool withVariance) const {
@@ -156,22 +144,18 @@ Mat SgplvmInference::viterbiInit(const Mat& Ystar) const {
 }
 
 void SgplvmInference::save(io::Container& c, const std::string& prefix) const {
-    c.putInts(prefix + "shape", {past_, future_, hasDynamics_ ? 1 : 0});
+    c.putInts(prefix + "dynamics", {hasDynamics_ ? 1 : 0});
     audio_.save(c, prefix + "audio/");
     visual_.save(c, prefix + "visual/");
     if (hasDynamics_) dyn_.save(c, prefix + "dynamics/");
-    if (hasBackConstraint()) mlp_.save(c, prefix + "mlp/");
     c.putMatrix(prefix + "states", states_.cast<float>());
 }
 
 SgplvmInference SgplvmInference::load(const io::Container& c, const std::string& prefix) {
     const io::Fields f(c, prefix);
-    const std::vector<int32_t> shape = f.ints("shape", io::Extent::exactly(3, "past, future, dynamics"), {}, 0, kMaxContext);
-    if (shape[2] > 1) f.fail("shape", "element 2 (dynamics) is " + std::to_string(shape[2]) + ", expected 0 or 1");
+    const int32_t dynamics = f.ints("dynamics", io::Extent::exactly(1, "one flag"), {}, 0, 1)[0];
     SgplvmInference inf;
-    inf.past_ = shape[0];
-    inf.future_ = shape[1];
-    inf.hasDynamics_ = shape[2] != 0;
+    inf.hasDynamics_ = dynamics != 0;
     inf.audio_ = GpPredictor::load(c, prefix + "audio/");
     inf.visual_ = GpPredictor::load(c, prefix + "visual/");
     const int q = inf.visual_.inputDim();
@@ -180,12 +164,6 @@ SgplvmInference SgplvmInference::load(const io::Container& c, const std::string&
     if (inf.hasDynamics_) {
         inf.dyn_ = GpPredictor::load(c, prefix + "dynamics/");
         if (inf.dyn_.inputDim() != q || inf.dyn_.outputDim() != q) throw fail("dynamics GP is not q -> q");
-    }
-    if (f.has("mlp/w1")) {
-        inf.mlp_ = Mlp::load(c, prefix + "mlp/");
-        const int64_t window = io::checkedMul(inf.windowFrames(), inf.audioDim(), "back-constraint window");
-        if (inf.mlp_.outputs() != q || inf.mlp_.inputs() != window)
-            throw fail("back-constraint sizes do not match the window and latent dimension");
     }
     const Eigen::MatrixXf states =
         f.matrix("states", io::Extent::between(1, kMaxStates), io::Extent::exactly(q, "the latent dimension"));

@@ -1,13 +1,12 @@
 #pragma once
-// What synthesis needs from a trained SGPLVM, separate from training: the
-// back-constraint g (SGPLVM A initialisation), GP prediction of the visual
-// features from a latent point (eq. 10), the test-time objective of eq. 9
-// with its gradient and a refinement of latent points, and the HMM/Viterbi
-// initialisation (SGPLVM B). Per-frame calls reuse internal scratch and do
+// What synthesis needs from a trained SGPLVM, separate from training: GP
+// prediction of the visual features from a latent point (eq. 10), the
+// test-time objective of eq. 9 with its gradient and a refinement of latent
+// points, and the HMM/Viterbi initialisation (SGPLVM B). The back-constraint
+// (SGPLVM A's initialisation) is the model's encoder network (src/nn). Per-frame calls reuse internal scratch and do
 // not allocate; an instance is not safe to share between threads.
 #include <string>
 
-#include "gp/mlp.hpp"
 #include "gp/optimize.hpp"
 #include "gp/predictor.hpp"
 
@@ -33,19 +32,12 @@ public:
     int latentDim() const { return visual_.inputDim(); }
     int audioDim() const { return audio_.outputDim(); }
     int visualDim() const { return visual_.outputDim(); }
-    int past() const { return past_; }
-    int future() const { return future_; }
-    int windowFrames() const { return past_ + 1 + future_; }
     bool hasDynamics() const { return hasDynamics_; }
-    bool hasBackConstraint() const { return mlp_.numParams() > 0; }
     const GpPredictor& audioGp() const { return audio_; }
     const GpPredictor& visualGp() const { return visual_; }
     const GpPredictor& dynamicsGp() const { return dyn_; }
     const Mat& states() const { return states_; }
 
-    // x = g(window): window is windowFrames() normalised audio frames, oldest
-    // first, concatenated (windowFrames() * audioDim() values).
-    void encode(const ConstRowRef& window, RowRef x) const;
     // Visual features predicted at latent point x; returns the predictive
     // variance when asked for (otherwise -1: the mean alone is O(M (q + Dz))).
     double predictVisual(const ConstRowRef& x, RowRef z, bool withVariance = false) const;
@@ -65,15 +57,13 @@ private:
     void checkRows(const Mat& X, const Mat& Ystar) const;
 
     GpPredictor audio_, visual_, dyn_;
-    Mlp mlp_;
     Mat states_;
-    int past_ = 0, future_ = 0;
     bool hasDynamics_ = false;
     // Derived at prepare().
     Mat logTrans_, stateAudioMean_;
     Vec stateAudioVar_;
     mutable PredictorWorkspace wsAudio_, wsVisual_, wsDyn_;
-    mutable Eigen::RowVectorXd hidden_, rowScratch_;
+    mutable Eigen::RowVectorXd rowScratch_;
 };
 
 // Refines latent points by a fixed number of SCG iterations on eq. 9.
