@@ -1,6 +1,5 @@
 // The per-frame synthesis calls of the SGPLVM inference model make no heap
-// allocation once the model is loaded: back-constraint, visual/audio
-// prediction, the test-time objective with its gradient and latent
+// allocation once the model is loaded: visual/audio prediction, the test-time objective with its gradient and latent
 // refinement (allocations counted by malloc_counter.hpp).
 #include <gtest/gtest.h>
 
@@ -31,21 +30,18 @@ TEST(GpHotPath, PerFrameInferenceDoesNotAllocate) {
     cfg.latentDim = 3;
     cfg.numInducing = 20;
     cfg.dynamicsInducing = 15;
-    cfg.mlpHidden = 8;
     cfg.maxIterations = 10;
     const SgplvmInference inf = SgplvmInference::fromModel(trainSgplvm(audio, visual, cfg), 30);
 
     const int T = 6;
     const Mat Y = audio[1].topRows(T).cast<double>();
-    const Mat W = contextWindows(Y, cfg.past, cfg.future);
-    Mat X(T, 3), G(T, 3), Z(T, 3);
+    Mat X = Mat::Constant(T, 3, 0.1), G(T, 3), Z(T, 3);
     Eigen::RowVectorXd yhat(5);
     const Eigen::RowVectorXd prev = Eigen::RowVectorXd::Zero(3);
     LatentRefiner refiner(inf, T);
     double sink = 0.0;
     const auto perFrame = [&] {
         for (int t = 0; t < T; ++t) {
-            inf.encode(W.row(t), X.row(t));
             sink += inf.predictVisual(X.row(t), Z.row(t));
             sink += inf.predictAudio(X.row(t), yhat, true);
         }

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "gp/dynamics.hpp"
-#include "gp/mlp.hpp"
 #include "gp/optimize.hpp"
 #include "gp/predictor.hpp"
 #include "gp_fd_check.hpp"
@@ -176,28 +175,3 @@ TEST(GpDynamics, PriorIsTheGpOfWithinSequencePairsPlusFirstPointPriors) {
     EXPECT_GT(std::abs(dynamicsLogPrior(k, 3.0, X, one, Approx::Exact, Mat(), nullptr, nullptr) - ref), 1e-3);
 }
 
-TEST(GpMlp, BackwardMatchesFiniteDifferencesAndForwardOneMatchesBatch) {
-    Mlp m(5, 4, 2);
-    m.initRandom(3);
-    const Mat U = randomMatrix(7, 5, 1), R = randomMatrix(7, 2, 2);
-    Vec g = Vec::Zero(m.numParams());
-    m.backward(U, R, g);
-    m.addWeightDecayGrad(0.3, g);
-    Mlp mm = m;
-    EXPECT_LT(fdMaxError(
-                  [&](const Vec& p) {
-                      mm.setParams(p);
-                      return mm.forward(U).cwiseProduct(R).sum() + 0.15 * mm.weightSquaredNorm();
-                  },
-                  m.params(), g),
-              1e-7);
-    Eigen::RowVectorXd h(4), x(2);
-    m.forwardOne(U.row(3), h, x);
-    EXPECT_LT((x - m.forward(U).row(3)).cwiseAbs().maxCoeff(), 1e-12);
-    const Mat W = contextWindows(U, 1, 2);
-    ASSERT_EQ(W.cols(), 20);
-    EXPECT_EQ(W.row(0).segment(0, 5), U.row(0));  // clamped past
-    EXPECT_EQ(W.row(0).segment(5, 5), U.row(0));  // the frame itself
-    EXPECT_EQ(W.row(6).segment(15, 5), U.row(6)); // clamped future
-    EXPECT_EQ(W.row(3).segment(10, 5), U.row(4));
-}

@@ -1,7 +1,7 @@
-// The shared GP-LVM: gradients of the training objective (back-constraint,
-// dynamics, every approximation) and of the test-time objective, learning on
-// synthetic two-view data with a known 2-D latent, reproducibility, and the
-// inference model's save/load.
+// The shared GP-LVM: gradients of the training objective (free or given
+// latent points, dynamics, every approximation) and of the test-time objective, learning on synthetic
+// two-view data with a known 2-D latent, fitting to given latent points,
+// reproducibility, and the inference model's save/load.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,10 +57,6 @@ SgplvmConfig smallConfig() {
     c.latentDim = 2;
     c.numInducing = 5;
     c.dynamicsInducing = 4;
-    c.mlpHidden = 3;
-    c.past = 1;
-    c.future = 1;
-    c.mlpInitIterations = 10;
     c.maxIterations = 0;  // initialisation only
     return c;
 }
@@ -72,7 +68,7 @@ double rms(const Mat& a, const Mat& b) { return std::sqrt((a - b).squaredNorm() 
 struct ObjectiveCase {
     const char* name;
     Approx approx;
-    bool backConstraint, sharedInducing, learnDynamicsNoise;
+    bool learnLatent, sharedInducing, learnDynamicsNoise;
 };
 
 class SgplvmGradient : public ::testing::TestWithParam<ObjectiveCase> {};
@@ -82,28 +78,34 @@ TEST_P(SgplvmGradient, TrainingObjectiveMatchesFiniteDifferences) {
     const Synthetic data = makeSynthetic(3, 8, 1);
     SgplvmConfig cfg = smallConfig();
     cfg.approx = oc.approx;
-    cfg.backConstraint = oc.backConstraint;
+    cfg.learnLatent = oc.learnLatent;
     cfg.sharedInducing = oc.sharedInducing;
     cfg.learnDynamicsNoise = oc.learnDynamicsNoise;
     cfg.dynamicsWeight = 0.7;
-    const SgplvmModel m = trainSgplvm(data.audio, data.visual, cfg);
+    Mat X0;  // a latent held fixed is given: here the free model's initialisation
+    if (!oc.learnLatent) {
+        SgplvmConfig free = cfg;
+        free.learnLatent = true;
+        X0 = trainSgplvm(data.audio, data.visual, free).X;
+    }
+    const SgplvmModel m = trainSgplvm(data.audio, data.visual, cfg, X0);
     const SgplvmObjective obj(m.data, cfg, m.params);
     const Vec theta = obj.pack(m.params);
     Vec g(theta.size());
     const double f = obj(theta, g);
     EXPECT_TRUE(std::isfinite(f));
     const SgplvmObjective::Terms t = obj.terms(theta);
-    EXPECT_NEAR(f, -(t.audio + t.visual + 0.7 * t.dynamics + t.weightPrior), 1e-9 * std::abs(f));
+    EXPECT_NEAR(f, -(t.audio + t.visual + 0.7 * t.dynamics), 1e-9 * std::abs(f));
     Vec scratch(theta.size());
     EXPECT_LT(fdMaxError([&](const Vec& th) { return obj(th, scratch); }, theta, g), 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, SgplvmGradient,
-    ::testing::Values(ObjectiveCase{"fitc_backconstrained", Approx::Fitc, true, false, false},
+    ::testing::Values(ObjectiveCase{"fitc_free_latent", Approx::Fitc, true, false, false},
                       ObjectiveCase{"dtc_shared_inducing_learnt_dyn_noise", Approx::Dtc, true, true, true},
-                      ObjectiveCase{"exact_free_latent", Approx::Exact, false, false, false},
-                      ObjectiveCase{"fitc_free_latent_shared", Approx::Fitc, false, true, false}),
+                      ObjectiveCase{"exact_fixed_latent", Approx::Exact, false, false, false},
+                      ObjectiveCase{"fitc_fixed_latent_shared", Approx::Fitc, false, true, false}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(SgplvmInferenceGradient, TestTimeObjectiveMatchesFiniteDifferences) {
@@ -129,6 +131,37 @@ TEST(SgplvmInferenceGradient, TestTimeObjectiveMatchesFiniteDifferences) {
     }
 }
 
+namespace {
+
+// The synthetic data's own latent trajectory, sequence by sequence, padded
+// with zeros to q dimensions: given latent points of known meaning.
+Mat trueLatent(int numSeqs, int length, uint64_t seed, int q) {
+    mp::Rng rng(seed);
+    Mat X = Mat::Zero(numSeqs * length, q);
+    for (int n = 0; n < numSeqs; ++n) {
+        const double phase = 6.283 * rng.uniform(), speed = 0.08 + 0.08 * rng.uniform();
+        for (int t = 0; t < length; ++t) {
+            const double th = phase + speed * t;
+            X(n * length + t, 0) = std::cos(th);
+            X(n * length + t, 1) = std::sin(2.0 * th);
+            for (int k = 0; k < 6 + 4; ++k) rng.normal();  // the noise draws of makeSynthetic
+        }
+    }
+    return X;
+}
+
+double meanRms(const Synthetic& train, const Synthetic& test) {
+    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(4);
+    int n = 0;
+    for (const auto& z : train.visual) mean += z.cast<double>().colwise().sum(), n += static_cast<int>(z.rows());
+    mean /= n;
+    double err = 0;
+    for (const auto& z : test.visual) err += rms(z.cast<double>().rowwise() - mean, Mat::Zero(z.rows(), 4));
+    return err / double(test.visual.size());
+}
+
+}  // namespace
+
 TEST(Sgplvm, LearnsASharedLatentThatPredictsVisualFromAudio) {
     const Synthetic train = makeSynthetic(8, 50, 3), test = makeSynthetic(3, 50, 4);
     SgplvmConfig cfg;
@@ -136,13 +169,10 @@ TEST(Sgplvm, LearnsASharedLatentThatPredictsVisualFromAudio) {
     cfg.approx = Approx::Fitc;
     cfg.numInducing = 40;
     cfg.dynamicsInducing = 30;
-    cfg.mlpHidden = 15;
-    cfg.past = 2;
-    cfg.future = 1;
     cfg.maxIterations = 150;
     int iterations = 0;
     double firstObjective = 0.0, lastObjective = 0.0;
-    const SgplvmModel m = trainSgplvm(train.audio, train.visual, cfg, [&](const IterationInfo& it) {
+    const SgplvmModel m = trainSgplvm(train.audio, train.visual, cfg, {}, nullptr, [&](const IterationInfo& it) {
         if (iterations++ == 0) firstObjective = it.objective;
         lastObjective = it.objective;
         EXPECT_GE(it.elapsedSeconds, 0.0);
@@ -151,20 +181,11 @@ TEST(Sgplvm, LearnsASharedLatentThatPredictsVisualFromAudio) {
     EXPECT_LT(lastObjective, firstObjective);
     const SgplvmInference inf = SgplvmInference::fromModel(m, 150);
 
-    Eigen::RowVectorXd trainMean = Eigen::RowVectorXd::Zero(4);
-    int n = 0;
-    for (const auto& z : train.visual) trainMean += z.cast<double>().colwise().sum(), n += static_cast<int>(z.rows());
-    trainMean /= n;
-    double errA = 0, errB = 0, errMean = 0, gain = 0;
+    // SGPLVM B: Viterbi over the training latent points, refined under eq. 9.
+    double errB = 0, gain = 0;
     for (size_t s = 0; s < test.audio.size(); ++s) {
         const Mat Y = test.audio[s].cast<double>(), Zt = test.visual[s].cast<double>();
-        const Mat W = contextWindows(Y, cfg.past, cfg.future);
-        Mat XA(Y.rows(), cfg.latentDim), ZA(Y.rows(), 4), ZB(Y.rows(), 4);
-        for (Eigen::Index t = 0; t < Y.rows(); ++t) {
-            inf.encode(W.row(t), XA.row(t));
-            inf.predictVisual(XA.row(t), ZA.row(t));
-        }
-        Mat XB = inf.viterbiInit(Y);
+        Mat XB = inf.viterbiInit(Y), ZB(Y.rows(), 4);
         LatentRefiner refiner(inf, static_cast<int>(Y.rows()));
         const double before = inf.testLogDensity(XB, Y, nullptr, nullptr);
         const double after = refiner.refine(Y, XB, 20);
@@ -172,16 +193,40 @@ TEST(Sgplvm, LearnsASharedLatentThatPredictsVisualFromAudio) {
         EXPECT_NEAR(after, inf.testLogDensity(XB, Y, nullptr, nullptr), 1e-9 * std::abs(after));
         gain += after - before;
         for (Eigen::Index t = 0; t < Y.rows(); ++t) inf.predictVisual(XB.row(t), ZB.row(t));
-        errA += rms(ZA, Zt);
         errB += rms(ZB, Zt);
-        errMean += rms(Zt.rowwise() - trainMean, Mat::Zero(Zt.rows(), 4));
     }
     EXPECT_GT(gain, 0.0);
-    RecordProperty("rms_sgplvm_a", std::to_string(errA / 3));
+    const double errMean = meanRms(train, test);
     RecordProperty("rms_sgplvm_b", std::to_string(errB / 3));
-    RecordProperty("rms_mean", std::to_string(errMean / 3));
-    EXPECT_LT(errA, 0.15 * errMean) << "A " << errA / 3 << " mean " << errMean / 3;
-    EXPECT_LT(errB, 0.2 * errMean) << "B " << errB / 3 << " mean " << errMean / 3;
+    RecordProperty("rms_mean", std::to_string(errMean));
+    EXPECT_LT(errB / 3, 0.2 * errMean) << "B " << errB / 3 << " mean " << errMean;
+}
+
+// How a model file is trained: the latent points are an encoder's output,
+// held fixed; the GPs fit them, and the visual GP decodes new latent points.
+TEST(Sgplvm, FitsItsGpsToGivenLatentPoints) {
+    const Synthetic train = makeSynthetic(8, 50, 3), test = makeSynthetic(3, 50, 4);
+    SgplvmConfig cfg;
+    cfg.latentDim = 2;
+    cfg.numInducing = 40;
+    cfg.dynamicsInducing = 30;
+    cfg.maxIterations = 100;
+    cfg.learnLatent = false;
+    const Mat X0 = trueLatent(8, 50, 3, 2);
+    const SgplvmModel m = trainSgplvm(train.audio, train.visual, cfg, X0);
+    EXPECT_EQ((m.X - X0).cwiseAbs().maxCoeff(), 0.0);  // held fixed
+    const SgplvmInference inf = SgplvmInference::fromModel(m, 100);
+    const Mat Xtest = trueLatent(3, 50, 4, 2);
+    double err = 0;
+    for (size_t s = 0; s < test.visual.size(); ++s) {
+        Mat Z(50, 4);
+        for (Eigen::Index t = 0; t < 50; ++t) inf.predictVisual(Xtest.row(Eigen::Index(s) * 50 + t), Z.row(t));
+        err += rms(Z, test.visual[s].cast<double>());
+    }
+    const double errMean = meanRms(train, test);
+    EXPECT_LT(err / 3, 0.15 * errMean) << "given latent " << err / 3 << " mean " << errMean;
+    Mat wrongRows = X0.topRows(10);
+    EXPECT_THROW(trainSgplvm(train.audio, train.visual, cfg, wrongRows), std::invalid_argument);
 }
 
 TEST(Sgplvm, TrainingIsReproducibleWithASeed) {
@@ -213,22 +258,18 @@ TEST(Sgplvm, InferenceModelSurvivesSaveAndLoad) {
     const std::vector<uint8_t> bytes = c.serialize();
     const SgplvmInference back = SgplvmInference::load(mp::io::Container::parse(bytes.data(), bytes.size()), "gp/");
     EXPECT_EQ(back.latentDim(), 2);
-    EXPECT_EQ(back.windowFrames(), 3);
     EXPECT_TRUE(back.hasDynamics());
     const Mat Y = data.audio[0].cast<double>();
-    const Mat W = contextWindows(Y, 1, 1);
-    Eigen::RowVectorXd x1(2), x2(2), z1(4), z2(4);
-    inf.encode(W.row(4), x1);
-    back.encode(W.row(4), x2);
-    EXPECT_LT((x1 - x2).cwiseAbs().maxCoeff(), 1e-4);
+    const Eigen::RowVectorXd x1 = m.X.row(4);
+    Eigen::RowVectorXd z1(4), z2(4);
     const double v1 = inf.predictVisual(x1, z1, true), v2 = back.predictVisual(x1, z2, true);
     EXPECT_LT((z1 - z2).cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_NEAR(v1, v2, 1e-3 * v1);
     const Mat X = inf.viterbiInit(Y);
     EXPECT_NEAR(inf.testLogDensity(X, Y, nullptr, nullptr), back.testLogDensity(X, Y, nullptr, nullptr),
                 1e-3 * std::abs(inf.testLogDensity(X, Y, nullptr, nullptr)));
-    c.putInts("gp/shape", {1, 2, 1});  // window no longer matches the MLP
-    EXPECT_THROW(SgplvmInference::load(c, "gp/"), mp::io::FormatError);
+    mp::io::Container empty("model");
+    EXPECT_THROW(SgplvmInference::load(empty, "gp/"), mp::io::FormatError);
 }
 
 TEST(Sgplvm, BadTrainingInputIsRejected) {
