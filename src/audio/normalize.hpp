@@ -42,6 +42,7 @@ struct RunningCmvnParams {
     float priorFrames = 50.0f;
     float timeConstantFrames = 100.0f;
 
+    int dim() const { return static_cast<int>(prior.mean.size()); }
     void validate() const;  // throws std::invalid_argument naming the problem
     // Stored as `<prefix>/prior_mean`, `<prefix>/prior_var` arrays and metadata.
     void save(io::Container& c, const std::string& prefix) const;

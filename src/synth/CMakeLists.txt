@@ -1,6 +1,6 @@
 target_sources(mp_core PRIVATE
   model.cpp
   front_end.cpp
+  frame_rates.cpp
   synthesizer.cpp
-  train.cpp
 )

@@ -1,5 +1,7 @@
 #include "synth/model.hpp"
 
+#include <cmath>
+
 #include "io/atomic_file.hpp"
 
 namespace mp::synth {
@@ -10,9 +12,10 @@ const std::string kInfo = "info/";
 
 void Model::save(io::Container& c) const {
     c = io::Container(kKind, kVersion);
-    mfcc.save(c, "mfcc");
-    cmvn.save(c, "cmvn");
+    front.save(c, "front/");
+    encoder.save(c, "encoder/", nn::WeightFormat::F16);
     sgplvm.save(c, "gp/");
+    c.putVector("synth/gain", gain);
     aam.save(c, "aam/");
     for (const auto& [k, v] : info) c.setMeta(kInfo + k, v);
 }
@@ -24,23 +27,40 @@ void Model::save(const std::string& path) const {
 }
 
 Model Model::load(const io::Container& c) {
+    if (c.hasMeta("kind") && c.meta("kind") == kKind && c.hasMeta("kind_version") &&
+        c.meta("kind_version") == "1")
+        throw io::FormatError("this is a model of mouthpiece 0.1 (MFCC at 25 Hz, version 1), which this version no "
+                              "longer reads: retrain it with `mouthpiece train`");
     c.requireKind(kKind, kVersion);
     Model m;
-    m.mfcc = audio::MfccConfig::load(c, "mfcc");
-    m.cmvn = audio::RunningCmvnParams::load(c, "cmvn");
+    m.front = FrontEndConfig::load(c, "front/");
+    m.encoder = nn::Network::load(c, "encoder/");
     m.sgplvm = gp::SgplvmInference::load(c, "gp/");
+    m.gain = c.vector("synth/gain");
     m.aam = aam::AamModel::load(c, "aam/");
     for (const auto& [k, v] : c.allMeta())
         if (k.rfind(kInfo, 0) == 0) m.info[k.substr(kInfo.size())] = v;
-    if (m.cmvn.prior.mean.size() != m.mfcc.dim() || m.sgplvm.audioDim() != m.mfcc.dim())
-        throw io::FormatError("model is inconsistent: MFCC dimension " + std::to_string(m.mfcc.dim()) +
-                              ", normaliser " + std::to_string(m.cmvn.prior.mean.size()) + ", audio GP " +
-                              std::to_string(m.sgplvm.audioDim()));
+    auto inconsistent = [](const std::string& what) { return io::FormatError("model is inconsistent: " + what); };
+    if (m.encoder.inputs() != m.front.dim())
+        throw inconsistent("the encoder reads " + std::to_string(m.encoder.inputs()) + " values per frame, the front end gives " +
+                           std::to_string(m.front.dim()));
+    if (m.encoder.outputs() != m.sgplvm.latentDim())
+        throw inconsistent("the encoder gives " + std::to_string(m.encoder.outputs()) +
+                           " latent dimensions, the GPs take " + std::to_string(m.sgplvm.latentDim()));
+    if (m.sgplvm.audioDim() != m.front.dim())
+        throw inconsistent("the audio GP predicts " + std::to_string(m.sgplvm.audioDim()) +
+                           " audio features, the front end gives " + std::to_string(m.front.dim()));
     if (m.sgplvm.visualDim() != m.aam.paramCount())
-        throw io::FormatError("model is inconsistent: the visual GP predicts " + std::to_string(m.sgplvm.visualDim()) +
-                              " parameters, the AAM has " + std::to_string(m.aam.paramCount()));
-    if (!m.sgplvm.hasBackConstraint())
-        throw io::FormatError("model has no back-constraint: it cannot initialise latent points from audio");
+        throw inconsistent("the visual GP predicts " + std::to_string(m.sgplvm.visualDim()) +
+                           " parameters, the AAM has " + std::to_string(m.aam.paramCount()));
+    if (m.gain.size() != m.aam.paramCount() || !m.gain.allFinite() || (m.gain.array() <= 0).any())
+        throw io::FormatError("synth/gain: expected " + std::to_string(m.aam.paramCount()) +
+                              " finite positive values");
+    try {
+        m.frameRates();
+    } catch (const std::invalid_argument& e) {
+        throw inconsistent(e.what());
+    }
     return m;
 }
 

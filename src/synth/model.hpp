@@ -1,25 +1,31 @@
 #pragma once
 // The model file (.mpm): everything inference needs in one container — the
-// MFCC configuration, the running normalisation's prior, the SGPLVM's
-// inference parts (back-constraint, GP predictors, Viterbi states) and the AAM.
+// audio front end (filterbank, live normalisation, VTLN), the encoder (the
+// SGPLVM's back-constraint: normalised audio frames -> latent points), the
+// SGPLVM's inference parts (GP predictors of audio, AAM parameters and
+// dynamics, Viterbi states), the articulation gain and the AAM.
 #include <cstdint>
 #include <map>
 #include <string>
 
 #include "aam/model.hpp"
-#include "audio/mfcc.hpp"
-#include "audio/normalize.hpp"
 #include "gp/sgplvm_inference.hpp"
+#include "nn/network.hpp"
+#include "synth/frame_rates.hpp"
+#include "synth/front_end.hpp"
 
 namespace mp::synth {
 
 struct Model {
     static constexpr const char* kKind = "mouthpiece-model";
-    static constexpr uint32_t kVersion = 1;
+    // 2: log-mel front end at 10 ms and an encoder network (1: MFCC at 25 Hz and an MLP).
+    static constexpr uint32_t kVersion = 2;
+    static constexpr double kVideoFps = 25.0;  // the rate of the AAM training targets
 
-    audio::MfccConfig mfcc;
-    audio::RunningCmvnParams cmvn;
-    gp::SgplvmInference sgplvm;
+    FrontEndConfig front;
+    nn::Network encoder;          // front.dim() -> latent dimension, every frame
+    gp::SgplvmInference sgplvm;   // audio GP over videoRateFeatures of the front end
+    Eigen::VectorXf gain;         // per AAM parameter: predictions scaled about the mean (articulation)
     aam::AamModel aam;
     // Free-form provenance kept in the file's metadata under "info/"
     // (training clips, command, attribution).
@@ -28,13 +34,15 @@ struct Model {
     void save(io::Container& c) const;
     void save(const std::string& path) const;  // atomic
     // Throw io::FormatError naming the problem for a file of another kind,
-    // a newer version, or missing or inconsistent parts.
+    // another version, or missing or inconsistent parts.
     static Model load(const io::Container& c);
     static Model load(const std::string& path);
     static Model fromBytes(const uint8_t* data, size_t size);
 
     int paramCount() const { return aam.paramCount(); }
     int landmarkCount() const { return aam.pointCount(); }
+    double fps() const { return 1.0 / front.frameSeconds(); }  // frames per second of the encoder's output
+    FrameRates frameRates() const { return FrameRates::of(front.fbank, kVideoFps); }
 };
 
 }  // namespace mp::synth

@@ -1,10 +1,12 @@
-// Synthesis with the shipped model on real GRID speech: streaming equals
-// offline when the look-ahead covers the utterance, look-ahead 0 is the
-// back-constraint alone, chunking does not matter, bad input is refused.
+// Synthesis with the shipped model on real GRID speech: one frame every
+// 10 ms, streaming equals offline whatever the chunking, a frame comes out
+// as soon as its future context is in, the paper's A and B at 25 Hz, bad
+// input and old or broken model files refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "audio/mfcc.hpp"
 #include "audio_test_util.hpp"
 #include "io/atomic_file.hpp"
 #include "synth/synthesizer.hpp"
@@ -34,9 +36,8 @@ struct Streamed {
     std::vector<int> indices;
 };
 
-Streamed stream(const Model& model, const mp::media::AudioData& a, int lookahead, int iterations,
-                const std::vector<size_t>& chunks) {
-    StreamingSynthesizer s(model, a.sampleRate, lookahead, iterations);
+Streamed stream(const Model& model, const mp::media::AudioData& a, const std::vector<size_t>& chunks) {
+    StreamingSynthesizer s(model, a.sampleRate);
     std::vector<float> flat;
     Streamed out;
     auto collect = [&](const mp::synth::StreamFrame& f) {
@@ -58,16 +59,19 @@ Streamed stream(const Model& model, const mp::media::AudioData& a, int lookahead
 
 }  // namespace
 
-TEST(Synth, OfflineGivesOneFramePerVideoFrame) {
+TEST(Synth, OfflineGivesOneFramePerFrontEndFrame) {
     const auto& a = heldOutAudio();
-    const SynthResult r = mp::synth::synthesize(shippedModel(), a.samples.data(), a.samples.size(), a.sampleRate);
-    EXPECT_EQ(r.frames(), int(std::floor(a.samples.size() / a.sampleRate / 0.04 + 1e-9)));
+    const Model& model = shippedModel();
+    const SynthResult r = mp::synth::synthesize(model, a.samples.data(), a.samples.size(), a.sampleRate);
+    const auto fbank = mp::audio::computeMfcc(a.samples.data(), a.samples.size(), a.sampleRate, model.front.fbank);
+    EXPECT_EQ(r.frames(), fbank.rows());
+    EXPECT_DOUBLE_EQ(r.fps, 100.0);
     EXPECT_EQ(r.landmarks.cols(), 136);
     EXPECT_TRUE(r.params.allFinite());
     EXPECT_TRUE(r.landmarks.allFinite());
     EXPECT_TRUE((r.variance.array() > 0).all());
     // Landmarks lie inside the video frame.
-    const auto& aam = shippedModel().aam;
+    const auto& aam = model.aam;
     for (Eigen::Index t = 0; t < r.landmarks.rows(); ++t)
         for (int p = 0; p < 68; ++p) {
             EXPECT_GT(r.landmarks(t, 2 * p), 0);
@@ -77,37 +81,53 @@ TEST(Synth, OfflineGivesOneFramePerVideoFrame) {
         }
 }
 
-TEST(Synth, StreamingWithWholeUtteranceLookaheadEqualsOfflineA) {
+TEST(Synth, RefinementAndViterbiWorkAtTheVideoRate) {
     const auto& a = heldOutAudio();
-    mp::synth::SynthOptions opt;
-    opt.refineIterations = 10;
-    const SynthResult offline =
-        mp::synth::synthesize(shippedModel(), a.samples.data(), a.samples.size(), a.sampleRate, opt);
-    for (const std::vector<size_t>& chunks : {std::vector<size_t>{1000}, {1, 128, 4096, 1000, 7}}) {
-        // The largest look-ahead allowed (250 frames, 10 s) covers the held-out utterance.
-        const Streamed s = stream(shippedModel(), a, mp::synth::kMaxLookahead, 10, chunks);
-        ASSERT_EQ(s.params.rows(), offline.params.rows());
-        EXPECT_LE((s.params - offline.params).cwiseAbs().maxCoeff(), 1e-5f);
+    const Model& model = shippedModel();
+    const SynthResult bc = mp::synth::synthesize(model, a.samples.data(), a.samples.size(), a.sampleRate);
+    for (auto init : {mp::synth::LatentInit::BackConstraint, mp::synth::LatentInit::Hmm}) {
+        const SynthResult r =
+            mp::synth::synthesize(model, a.samples.data(), a.samples.size(), a.sampleRate, {init, 5});
+        EXPECT_DOUBLE_EQ(r.fps, 25.0);
+        EXPECT_EQ(r.frames(), model.frameRates().videoFrames(bc.frames()));
+        EXPECT_TRUE(r.params.allFinite());
     }
 }
 
-TEST(Synth, LookaheadZeroIsTheBackConstraintAlone) {
+TEST(Synth, StreamingEqualsOfflineWhateverTheChunks) {
     const auto& a = heldOutAudio();
-    mp::synth::SynthOptions opt;
-    opt.refineIterations = 0;
-    const SynthResult bc = mp::synth::synthesize(shippedModel(), a.samples.data(), a.samples.size(), a.sampleRate, opt);
-    const Streamed s = stream(shippedModel(), a, 0, 20, {441});
-    ASSERT_EQ(s.params.rows(), bc.params.rows());
-    EXPECT_LE((s.params - bc.params).cwiseAbs().maxCoeff(), 1e-5f);
+    const SynthResult offline = mp::synth::synthesize(shippedModel(), a.samples.data(), a.samples.size(), a.sampleRate);
+    for (const std::vector<size_t>& chunks : {std::vector<size_t>{441}, {1, 128, 4096, 1000, 7}}) {
+        const Streamed s = stream(shippedModel(), a, chunks);
+        ASSERT_EQ(s.params.rows(), offline.params.rows());
+        for (int t = 0; t < int(s.indices.size()); ++t) ASSERT_EQ(s.indices[t], t);
+        // The same arithmetic in a different order (frame by frame, not batched).
+        EXPECT_LE((s.params - offline.params).cwiseAbs().maxCoeff(), 1e-5f * offline.params.cwiseAbs().maxCoeff());
+    }
+    const Streamed one = stream(shippedModel(), a, {4096}), other = stream(shippedModel(), a, {1, 128, 1000, 333});
+    EXPECT_EQ((other.params - one.params).cwiseAbs().maxCoeff(), 0.f);
 }
 
-TEST(Synth, StreamingIsChunkSizeInvariantAndInOrder) {
-    const auto& a = heldOutAudio();
-    const Streamed ref = stream(shippedModel(), a, 2, 10, {4096});
-    for (int t = 0; t < int(ref.indices.size()); ++t) ASSERT_EQ(ref.indices[t], t);
-    const Streamed other = stream(shippedModel(), a, 2, 10, {1, 128, 1000, 333});
-    ASSERT_EQ(other.params.rows(), ref.params.rows());
-    EXPECT_EQ((other.params - ref.params).cwiseAbs().maxCoeff(), 0.f);
+TEST(Synth, AFrameComesOutOnceItsFutureContextHasArrived) {
+    const Model& model = shippedModel();
+    const double rate = 16000;
+    StreamingSynthesizer s(model, rate);
+    const double hop = model.front.fbank.frameShiftMs / 1000, window = model.front.fbank.frameLengthMs / 1000;
+    EXPECT_DOUBLE_EQ(s.latencySeconds(), model.encoder.future() * hop + window);
+    std::vector<float> pcm(size_t(rate * 2));
+    for (size_t i = 0; i < pcm.size(); ++i) pcm[i] = 0.3f * float(std::sin(0.05 * double(i)) * std::sin(3e-4 * double(i)));
+    int emitted = 0;
+    auto count = [&](const mp::synth::StreamFrame&) { ++emitted; };
+    for (size_t i = 0; i < pcm.size(); i += 160) {
+        s.push(pcm.data() + i, 160, count);
+        // Frame n starts at n hops and needs the audio up to its window's end
+        // plus the encoder's future frames (the resampler may hold a few samples).
+        const double heard = double(i + 160) / rate;
+        const int due = int(std::floor((heard - s.latencySeconds() - 0.002) / hop + 1e-9)) + 1;
+        const int possible = int(std::floor((heard - s.latencySeconds()) / hop + 1e-9)) + 1;
+        ASSERT_GE(emitted, std::max(0, due)) << "after " << heard << " s";
+        ASSERT_LE(emitted, std::max(0, possible)) << "after " << heard << " s";
+    }
 }
 
 TEST(Synth, SilenceAndClippingGiveFiniteFaces) {
@@ -116,7 +136,7 @@ TEST(Synth, SilenceAndClippingGiveFiniteFaces) {
     for (size_t i = 0; i < clipped.size(); ++i) clipped[i] = std::sin(2 * M_PI * 220 * i / rate) > 0 ? 1.f : -1.f;
     for (const auto* pcm : {&silence, &clipped}) {
         const SynthResult r = mp::synth::synthesize(shippedModel(), pcm->data(), pcm->size(), rate);
-        EXPECT_EQ(r.frames(), 50);
+        EXPECT_EQ(r.frames(), 198);  // 2 s: (2000 - 25) / 10 + 1
         EXPECT_TRUE(r.params.allFinite());
         EXPECT_TRUE(r.landmarks.allFinite());
     }
@@ -151,6 +171,11 @@ TEST(Synth, ModelFilesOfAnotherKindOrVersionOrTruncatedAreRefused) {
     const auto aamBytes = aamOnly.serialize();
     EXPECT_NE(message([&] { Model::fromBytes(aamBytes.data(), aamBytes.size()); }).find("expected 'mouthpiece-model'"),
               std::string::npos);
+    // A model of the first version (MFCC at 25 Hz): retrain.
+    auto v1 = mp::io::Container::parse(bytes.data(), bytes.size());
+    v1.setMeta("kind_version", "1");
+    const auto old = v1.serialize();
+    EXPECT_NE(message([&] { Model::fromBytes(old.data(), old.size()); }).find("retrain"), std::string::npos);
     // A newer model version.
     auto c = mp::io::Container::parse(bytes.data(), bytes.size());
     c.setMeta("kind_version", std::to_string(Model::kVersion + 1));
