@@ -189,20 +189,20 @@ void SgplvmObjective::unpack(const Vec& theta, SgplvmParams& p) const {
 double SgplvmObjective::evaluate(const Vec& theta, Vec* grad, Terms* terms) const {
     SgplvmParams p = shape_;
     unpack(theta, p);
-    return evaluate(p, grad, nullptr, terms);
+    return evaluate(p, grad, terms);
 }
 
 // f = -(audio + visual + w dynamics) at p, its latent points included; with
 // `grad`, the gradient wrt the packed parameters (X's part only when the
-// latent is learnt); with `dX`, the gradient wrt X.
-double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Terms* terms) const {
+// latent is learnt).
+double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Terms* terms) const {
     const Mat& X = p.X;
     if (X.rows() != data_.Y.rows() || X.cols() != cfg_.latentDim)
         throw std::invalid_argument("SgplvmObjective: the latent points are " + std::to_string(X.rows()) + " x " +
                                     std::to_string(X.cols()) + ", expected " + std::to_string(data_.Y.rows()) +
                                     " x " + std::to_string(cfg_.latentDim));
     GpGradient gA, gZ, gD;
-    const bool wantGrad = grad || dX;
+    const bool wantGrad = grad != nullptr;
     Terms t;
     t.audio = gpLogLikelihood(p.audio.kernel, p.audio.logBeta, X, data_.Y, cfg_.approx, p.audio.inducing,
                               wantGrad ? &gA : nullptr);
@@ -217,8 +217,6 @@ double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Term
     const double f = -(t.audio + t.visual + w * t.dynamics);
     if (!wantGrad) return f;
     const Mat dLdX = gA.dX + gZ.dX + w * dXdyn;  // of the log posterior
-    if (dX) *dX = -dLdX;
-    if (!grad) return f;
 
     // Assemble the gradient in a parameter-shaped struct, then pack it (negated).
     SgplvmParams G = p;
@@ -239,12 +237,6 @@ double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Term
     }
     *grad = -pack(G);
     return f;
-}
-
-double SgplvmObjective::latentGradient(const SgplvmParams& p, const Mat& X, Mat& dX) const {
-    SgplvmParams at = p;
-    at.X = X;
-    return evaluate(at, nullptr, &dX, nullptr);
 }
 
 double SgplvmObjective::operator()(const Vec& theta, Vec& grad) const { return evaluate(theta, &grad, nullptr); }

@@ -6,8 +6,8 @@
 // affordable. The latent points are either free parameters of the objective
 // (the GP-LVM proper, started from PCA of both views or from given points) or
 // given and held fixed: the back-constraint X = g(audio) of eqs. 4-5 is an
-// encoder network trained natively (src/learn) through latentGradient(), and
-// the GPs are then fitted to its output.
+// encoder network pre-trained natively (src/train) as a regressor through a
+// latent bottleneck, and the GPs are then fitted to its output.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -72,10 +72,6 @@ public:
     Vec pack(const SgplvmParams& p) const;
     void unpack(const Vec& theta, SgplvmParams& p) const;  // p must have the shape given at construction
     double operator()(const Vec& theta, Vec& grad) const;
-    // The objective at the GP parameters of `p` and the latent points X
-    // (N x q), with its gradient wrt X in dX: what trains an encoder whose
-    // output is X.
-    double latentGradient(const SgplvmParams& p, const Mat& X, Mat& dX) const;
 
     struct Terms {
         double audio = 0, visual = 0, dynamics = 0;
@@ -84,7 +80,7 @@ public:
 
 private:
     double evaluate(const Vec& theta, Vec* grad, Terms* terms) const;
-    double evaluate(const SgplvmParams& p, Vec* grad, Mat* dX, Terms* terms) const;
+    double evaluate(const SgplvmParams& p, Vec* grad, Terms* terms) const;
     const SgplvmData& data_;
     SgplvmConfig cfg_;
     SgplvmParams shape_;
