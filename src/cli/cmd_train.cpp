@@ -6,16 +6,21 @@
 #include "cli/option_checks.hpp"
 #include "cli/usage_error.hpp"
 #include "common/duration.hpp"
+#include "host/progress.hpp"
+#include "train/training_clips.hpp"
 
 namespace mp::cli {
 
 void defineTrain(CLI::App& app, TrainArgs& args) {
     app.footer(
-        "Trains the shared GP-LVM (audio MFCC <-> AAM parameters, MLP back-constraint from audio, GP dynamics) on "
-        "corpus clips and writes a model file (.mpm) with everything synthesis needs.");
-    gp::SgplvmConfig& cfg = args.training.sgplvm;
-    app.add_option("CORPUS", args.corpus,
-                   "a corpus with MFCC and AAM parameters (mouthpiece corpus + mouthpiece aam project)")
+        "Trains a model file (.mpm) from corpus clips: the log-mel front end and its live normaliser, the encoder "
+        "(a causal convolutional network from 10 ms audio frames to the latent space, pre-trained through a "
+        "read-out of the AAM parameters, with vocal tract length perturbation and, with --voices-dir, text-to-"
+        "speech voices saying the same sentences), then the shared GP-LVM on the encoder's latent points (GPs to "
+        "the audio and the AAM parameters, GP dynamics) and the articulation gain.");
+    train::TrainOptions& t = args.training;
+    gp::SgplvmConfig& cfg = t.sgplvm;
+    app.add_option("CORPUS", args.corpus, "a corpus with AAM parameters (mouthpiece corpus + mouthpiece aam project)")
         ->required();
     app.add_option("--aam", args.aam, "the AAM the corpus parameters come from")->type_name("AAM")->required();
     app.add_option("-o,--output", args.output, "model file to write")->type_name("MODEL.mpm")->required();
@@ -25,7 +30,28 @@ void defineTrain(CLI::App& app, TrainArgs& args) {
     app.add_option("--first", args.first, "keep only the first N selected clips (0: all)")
         ->type_name("N")
         ->check(atLeast(0));
-    app.add_option("--latent", cfg.latentDim, "latent dimension")->type_name("Q")->check(atLeast(1));
+    CLI::Option* dir =
+        app.add_option("--voices-dir", args.voicesDir, "text-to-speech voices of the clips (VOICES_DIR/VOICE/ID.wav)")
+            ->type_name("DIR");
+    app.add_option("--voices", args.voicesFile, "train on the voices this file gives the role 'train'")
+        ->type_name("FILE")
+        ->needs(dir);
+    app.add_option("--voice-fraction", t.voiceFraction, "share of training copies spoken by a voice")
+        ->type_name("F")
+        ->check(CLI::Range(0.0, 1.0));
+    app.add_option("--latent", cfg.latentDim, "latent dimension (the encoder's bottleneck)")
+        ->type_name("Q")
+        ->check(atLeast(1));
+    app.add_option("--channels", t.channels, "encoder channels")->type_name("C")->check(atLeast(1));
+    app.add_option("--blocks", t.blocks, "encoder residual blocks (dilations 1, 2, 4, ...)")
+        ->type_name("B")
+        ->check(atLeast(1));
+    app.add_option("--future", t.future, "encoder look-ahead in 10 ms frames (adds F x 10 ms latency)")
+        ->type_name("F")
+        ->check(CLI::Range(0, 8));
+    app.add_option("--epochs", t.epochs, "encoder training epochs")->type_name("N")->check(atLeast(1));
+    app.add_option("--dropout", t.dropout, "encoder dropout")->type_name("P")->check(CLI::Range(0.0, 0.95));
+    app.add_flag("--vtln", t.vtln, "add online vocal tract length normalisation to the front end");
     app.add_option("--approx", args.approx, "GP approximation")
         ->type_name("KIND")
         ->check(parsedBy(gp::parseApprox, "exact|dtc|fitc"));
@@ -35,51 +61,57 @@ void defineTrain(CLI::App& app, TrainArgs& args) {
     app.add_option("--dyn-inducing", cfg.dynamicsInducing, "inducing points of the dynamics GP")
         ->type_name("M")
         ->check(atLeast(1));
-    app.add_option("--hidden", cfg.mlpHidden, "hidden units of the MLP back-constraint")
-        ->type_name("H")
-        ->check(atLeast(1));
-    app.add_option("--past", cfg.past, "past audio frames in the back-constraint's input")
-        ->type_name("P")
-        ->check(atLeast(0));
-    app.add_option("--future", cfg.future,
-                   "future audio frames in the back-constraint's input (adds F x 40 ms latency)")
-        ->type_name("F")
-        ->check(atLeast(0));
-    app.add_option("--iterations", cfg.maxIterations, "joint optimisation iterations")
+    app.add_option("--iterations", cfg.maxIterations, "SGPLVM optimisation iterations")
         ->type_name("N")
         ->check(atLeast(0));
-    app.add_option("--hmm-states", args.training.hmmStates, "training latent points kept as Viterbi states")
+    app.add_option("--hmm-states", t.hmmStates, "training latent points kept as Viterbi states")
         ->type_name("K")
         ->check(atLeast(1));
-    app.add_option("--seed", cfg.seed, "random seed (training is reproducible)")->type_name("S")->check(atLeast(0));
+    app.add_option("--threads", t.threads, "libtorch threads")->type_name("N")->check(atLeast(1));
+    app.add_option("--seed", t.seed, "random seed (training is reproducible)")->type_name("S")->check(atLeast(0));
     app.add_flag_callback("--no-dynamics", [&cfg] { cfg.dynamics = false; }, "train without the GP dynamics prior");
 }
 
 int runTrain(const TrainArgs& args) {
     const io::Corpus corpus = io::loadCorpus(args.corpus);
-    const auto clips = selectClips(corpus, args.clipsFile, args.clipIds, args.first);
+    const auto ids = selectClips(corpus, args.clipsFile, args.clipIds, args.first);
     const aam::AamModel aam = aam::AamModel::load(args.aam);
 
-    synth::TrainOptions opt = args.training;
-    gp::SgplvmConfig& cfg = opt.sgplvm;
-    cfg.approx = gp::parseApprox(args.approx);
+    train::TrainOptions opt = args.training;
+    opt.sgplvm.approx = gp::parseApprox(args.approx);
+    opt.sgplvm.seed = opt.seed;
     try {
-        cfg.validate();
+        opt.validate();
     } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
     }
+    train::VoiceSources voices;
+    voices.directory = args.voicesDir;
+    if (!args.voicesFile.empty()) voices.voices = train::voicesWithRole(args.voicesFile, "train");
 
-    std::fprintf(stderr, "training on %zu clips (q = %d, %s, M = %d, %d iterations)\n", clips.size(),
-                 cfg.latentDim, gp::approxName(cfg.approx), cfg.numInducing, cfg.maxIterations);
-    auto report = [](const gp::IterationInfo& it) {
-        std::fprintf(stderr, "iter %4d/%d  objective %.6g  |grad| %.3g  elapsed %s  eta %s\n", it.iteration,
-                     it.maxIterations, it.objective, it.gradNorm, formatDuration(it.elapsedSeconds).c_str(),
-                     formatDuration(it.etaSeconds).c_str());
+    std::fprintf(stderr, "reading %zu clips with %zu text-to-speech voices\n", ids.size(), voices.voices.size());
+    Progress reading("reading clips", ids.size());
+    const auto clips = train::loadTrainingClips(corpus, ids, voices, [&] { reading.advance(); });
+    reading.finish();
+
+    train::TrainProgress progress;
+    progress.stage = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+    progress.epoch = [](int epoch, int epochs, double trainLoss, double validationLoss, double eta) {
+        std::fprintf(stderr, "epoch %3d/%d  loss %.4f  validation %.4f  eta %s\n", epoch, epochs, trainLoss,
+                     validationLoss, formatDuration(eta).c_str());
     };
-    synth::Model model = synth::trainModel(corpus, clips, aam, opt, report);
+    progress.sgplvmIteration = [](const gp::IterationInfo& it) {
+        if (it.iteration % 10 == 0 || it.iteration == it.maxIterations)
+            std::fprintf(stderr, "SGPLVM %4d/%d  objective %.6g  |grad| %.3g  eta %s\n", it.iteration,
+                         it.maxIterations, it.objective, it.gradNorm, formatDuration(it.etaSeconds).c_str());
+    };
+    synth::Model model = train::trainModel(clips, aam, opt, progress);
     model.info["attribution"] =
         "Trained on the GRID audio-visual corpus (Cooke, Barker, Cunningham and Shao 2006, J. Acoust. Soc. Am. "
         "120(5):2421-2424), CC BY 4.0";
+    std::string names;
+    for (const auto& v : voices.voices) names += (names.empty() ? "" : ",") + v;
+    if (!names.empty()) model.info["training_voices"] = names;
     model.save(args.output);
     std::fprintf(stderr, "%s frames, final objective %s -> %s\n", model.info["training_frames"].c_str(),
                  model.info["final_objective"].c_str(), args.output.c_str());

@@ -1,10 +1,11 @@
 #pragma once
-// `mouthpiece train CORPUS --aam AAM -o MODEL.mpm`: the shared GP-LVM.
+// `mouthpiece train CORPUS --aam AAM -o MODEL.mpm`: the model file (front
+// end, encoder, shared GP-LVM, AAM) from the clips' recordings.
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-#include "synth/train.hpp"
+#include "train/train_model.hpp"
 
 namespace mp::cli {
 
@@ -13,7 +14,9 @@ struct TrainArgs {
     std::string clipsFile, clipIds;  // which clips (default: all)
     long first = 0;                  // keep only the first N selected clips (0: all)
     std::string approx = gp::approxName(gp::SgplvmConfig{}.approx);
-    synth::TrainOptions training;    // the rest of the settings, defaults as the library's
+    std::string voicesDir;           // text-to-speech voices of the clips (tools/tts_voices.py)
+    std::string voicesFile;          // which of them to train on: the "train" voices listed there
+    train::TrainOptions training;    // the rest of the settings, defaults as the library's
 };
 
 void defineTrain(CLI::App& app, TrainArgs& args);
