@@ -47,7 +47,7 @@ void defineEval(CLI::App& app, EvalArgs& args) {
     experiment::ProtocolConfig& c = args.config;
     gp::SgplvmConfig& g = c.sgplvm.sgplvm;
     CLI::Option* corpus =
-        app.add_option("--corpus", args.corpus, "corpus with MFCC and AAM parameters (mouthpiece aam project)")
+        app.add_option("--corpus", args.corpus, "corpus with AAM parameters (mouthpiece aam project); audio is read from each clip's source")
             ->type_name("FILE");
     CLI::Option* aam =
         app.add_option("--aam", args.aam, "the AAM the corpus parameters come from (an AAM or model file)")
@@ -91,6 +91,9 @@ void defineEval(CLI::App& app, EvalArgs& args) {
     app.add_option("--refine", c.refineIterations, "eq. 9 refinement iterations at synthesis")
         ->type_name("N")
         ->check(atLeast(0));
+    app.add_option("--epochs", c.sgplvm.epochs, "training epochs of the model's encoder")
+        ->type_name("N")
+        ->check(atLeast(1));
     app.add_option("--min-segment", c.sgplvm.minSegment, "shorter runs of usable training frames are left out")
         ->type_name("F")
         ->check(atLeast(1));

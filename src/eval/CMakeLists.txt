@@ -4,9 +4,9 @@ target_sources(mp_core PRIVATE
   baselines.cpp
   evaluate.cpp
   features.cpp
+  frame_rate_adapters.cpp
   metrics.cpp
   model_selection.cpp
-  sgplvm_method.cpp
   trajectory.cpp
   voice_puppetry.cpp
 )

@@ -63,14 +63,14 @@ Eigen::MatrixXd LinearMap::apply(const Eigen::MatrixXd& x) const {
 }
 
 EnergyRegression::EnergyRegression(Options options) : options_(options) {
-    if (options_.energyColumn < 0) throw std::invalid_argument("energy-regression: energy column must be >= 0");
     if (options_.smoothingFrames < 0) throw std::invalid_argument("energy-regression: smoothing must be >= 0");
 }
 
 Eigen::MatrixXd EnergyRegression::energyFeatures(const Eigen::MatrixXd& audio) const {
     if (options_.energyColumn >= audio.cols())
         throw std::invalid_argument("energy-regression: audio has no column " + std::to_string(options_.energyColumn));
-    const Eigen::VectorXd e = audio.col(options_.energyColumn);
+    const Eigen::VectorXd e =
+        options_.energyColumn < 0 ? Eigen::VectorXd(audio.rowwise().mean()) : Eigen::VectorXd(audio.col(options_.energyColumn));
     if (options_.smoothingFrames == 0) return e;
     const int s = options_.smoothingFrames;
     const Eigen::MatrixXd window = contextWindows(e, s, s);

@@ -35,13 +35,15 @@ private:
     Eigen::RowVectorXd b_;
 };
 
-// What simple lip-sync tools do: loudness drives the mouth. The frame energy
-// (the MFCC's c0 column, a log energy) and its moving average over
-// +-smoothingFrames frames are mapped linearly onto the visual parameters.
+// What simple lip-sync tools do: loudness drives the mouth. The frame's
+// loudness and its moving average over +-smoothingFrames frames are mapped
+// linearly onto the visual parameters. Loudness is one column (an MFCC's c0,
+// a log energy) or, by default, the mean of every column: for log-mel
+// filterbanks, the log of the band energies' geometric mean.
 class EnergyRegression : public AudioToVisual {
 public:
     struct Options {
-        int energyColumn = 0;
+        int energyColumn = -1;  // < 0: the mean of every column
         int smoothingFrames = 2;  // 0: the energy alone
     };
     EnergyRegression() : EnergyRegression(Options{}) {}

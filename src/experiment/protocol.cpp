@@ -1,16 +1,19 @@
 #include "experiment/protocol.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "aam/shape.hpp"
 #include "eval/model_selection.hpp"
-#include "eval/sgplvm_method.hpp"
+#include "eval/frame_rate_adapters.hpp"
+#include "experiment/model_method.hpp"
 #include "learn/regressors.hpp"
 #include "stats/significance.hpp"
 #include "synth/front_end.hpp"
+#include "train/training_clips.hpp"
 
 namespace mp::experiment {
 
@@ -20,7 +23,6 @@ using eval::evaluateMethod;
 using eval::LandmarkReconstruction;
 using eval::MethodScores;
 using eval::scoreMethod;
-using eval::SgplvmMethod;
 using eval::standardMethods;
 using eval::ValidatedModel;
 
@@ -38,24 +40,16 @@ const std::vector<std::pair<std::string, std::string>>& baselineNames() {
 
 bool isSgplvm(const std::string& name) { return name == "sgplvm-a" || name == "sgplvm-b" || name == "sgplvm-bc"; }
 
-// The baselines of standardMethods() (their validated settings) and the
-// neural ones (trained with libtorch, predicting with the portable forward)
-// by protocol name.
-std::map<std::string, std::unique_ptr<AudioToVisual>> baselines(uint64_t seed) {
-    std::map<std::string, std::unique_ptr<AudioToVisual>> byName;
-    for (auto& m : standardMethods(seed)) {
-        const std::string name = m->name();
-        for (const auto& [protocolName, methodName] : baselineNames())
-            if (name == methodName) byName[protocolName] = std::move(m);
-    }
-    byName["mlp"] = std::make_unique<learn::NeuralRegressor>(learn::mlpOptions({}, seed));
-    byName["tcn"] = std::make_unique<learn::NeuralRegressor>(learn::tcnOptions({}, seed));
-    return byName;
+const AudioToVisual& innermost(const AudioToVisual& method) {
+    if (const auto* v = dynamic_cast<const eval::VideoRateMethod*>(&method)) return v->inner();
+    if (const auto* e = dynamic_cast<const eval::EncoderRateMethod*>(&method)) return e->inner();
+    return method;
 }
 
 // What a run's notes say of a trained method: its validated setting, or a
 // neural network's training.
-std::string trainingNote(const AudioToVisual& method) {
+std::string trainingNote(const AudioToVisual& adapted) {
+    const AudioToVisual& method = innermost(adapted);
     if (const auto* v = dynamic_cast<const ValidatedModel*>(&method)) return v->chosenLabel();
     if (const auto* n = dynamic_cast<const learn::NeuralRegressor*>(&method)) {
         const learn::TrainResult& t = n->training();
@@ -144,6 +138,23 @@ Json pairedTests(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
+std::map<std::string, std::unique_ptr<AudioToVisual>> comparisonBaselines(uint64_t seed, const synth::FrameRates& rates,
+                                                                           int minSegment) {
+    std::map<std::string, std::unique_ptr<AudioToVisual>> byName;
+    for (auto& m : standardMethods(seed)) {
+        const std::string name = m->name();
+        for (const auto& [protocolName, methodName] : baselineNames())
+            if (name == methodName)
+                byName[protocolName] = std::make_unique<eval::VideoRateMethod>(std::move(m), rates, minSegment);
+    }
+    byName["mlp"] = std::make_unique<eval::EncoderRateMethod>(
+        std::make_unique<learn::NeuralRegressor>(learn::mlpOptions(rates, seed)), rates);
+    byName["tcn"] = std::make_unique<eval::EncoderRateMethod>(
+        std::make_unique<learn::NeuralRegressor>(learn::tcnOptions(rates, seed)), rates);
+    return byName;
+}
+
+
 const std::vector<std::string>& protocolMethodNames() {
     static const std::vector<std::string> names = {"sgplvm-a", "sgplvm-b", "sgplvm-bc", "voice-puppetry", "mean",
                                                    "energy",   "ridge",    "knn",       "mlp",            "tcn"};
@@ -171,23 +182,29 @@ void ProtocolConfig::validate() const {
             throw std::invalid_argument("method '" + methods[i] + "' is listed twice");
     }
     if (refineIterations < 0) throw std::invalid_argument("refinement iterations must be >= 0");
-    sgplvm.sgplvm.validate();
+    sgplvm.validate();
 }
 
 Json ProtocolConfig::toJson() const {
     const gp::SgplvmConfig& g = sgplvm.sgplvm;
+    const train::TrainOptions& t = sgplvm;
     Json sg = Json::object({{"latent_dim", g.latentDim},
-                                    {"approx", gp::approxName(g.approx)},
-                                    {"inducing", g.numInducing},
-                                    {"dynamics", g.dynamics},
-                                    {"dynamics_inducing", g.dynamicsInducing},
-                                    {"mlp_hidden", g.mlpHidden},
-                                    {"past", g.past},
-                                    {"future", g.future},
-                                    {"iterations", g.maxIterations},
-                                             {"hmm_states", sgplvm.hmmStates},
-                                    {"min_segment", sgplvm.minSegment},
-                                    {"refine_iterations", refineIterations}});
+                            {"approx", gp::approxName(g.approx)},
+                            {"inducing", g.numInducing},
+                            {"dynamics", g.dynamics},
+                            {"dynamics_inducing", g.dynamicsInducing},
+                            {"iterations", g.maxIterations},
+                            {"hmm_states", t.hmmStates},
+                            {"min_segment", t.minSegment},
+                            {"refine_iterations", refineIterations}});
+    sg["encoder"] = Json::object({{"channels", t.channels},
+                                  {"blocks", t.blocks},
+                                  {"kernel", t.kernel},
+                                  {"future", t.future},
+                                  {"epochs", t.epochs},
+                                  {"dropout", t.dropout},
+                                  {"weight_decay", t.weightDecay},
+                                  {"vtlp_warps", t.vtlpWarps}});
     return Json::object({{"runs", runs},
                          {"train", trainCount},
                          {"test", testCount},
@@ -199,7 +216,7 @@ Json ProtocolConfig::toJson() const {
 std::vector<std::string> evaluableClips(const io::Corpus& corpus, int minSegment) {
     std::vector<std::string> ids;
     for (const auto& c : corpus.clips) {
-        if (c.mfcc.rows() != c.frames() || c.aam.rows() != c.frames()) continue;
+        if (c.aam.rows() != c.frames()) continue;
         int run = 0, longest = 0;
         for (uint8_t u : c.usable) longest = std::max(longest, run = u ? run + 1 : 0);
         if (longest >= minSegment) ids.push_back(c.id);
@@ -280,47 +297,44 @@ RunResult RunResult::fromJson(const Json& j) {
     return r;
 }
 
-EvalSequence evalSequenceOf(const io::CorpusClip& clip, const audio::RunningCmvnParams& cmvn,
+EvalSequence evalSequenceOf(const train::TrainingClip& clip, const synth::FrontEndConfig& front,
                             const aam::AamModel& aam) {
-    if (clip.mfcc.rows() != clip.frames())
-        throw std::invalid_argument("clip '" + clip.id + "' has no MFCC features in the corpus");
+    const train::AudioTrack& own = clip.audio.front();
+    const Eigen::MatrixXf frames = synth::frontEndFeatures(front, own.samples.data(), own.samples.size(), own.sampleRate);
+    const synth::FrameRates rates = synth::FrameRates::of(front.fbank, synth::Model::kVideoFps);
     EvalSequence s;
-    s.audio = toDouble(synth::normalizeRaw(clip.mfcc, cmvn));
+    s.audio = toDouble(synth::packPerVideoFrame(frames, rates, clip.aam.rows()));
     s.visual = toDouble(clip.aam);
+    s.usable.resize(size_t(clip.aam.rows()));
     // Predicted landmarks come at the AAM's reference pose; the tracked ones
     // are brought there too (similarity alignment per frame), so that LMD
     // measures the face's shape, not the head's motion.
     s.landmarks = toDouble(clip.landmarks);
-    for (Eigen::Index t = 0; t < clip.frames(); ++t) {
-        if (!clip.usable[size_t(t)]) continue;
+    for (Eigen::Index t = 0; t < clip.aam.rows(); ++t) {
+        s.usable[size_t(t)] = clip.aam.row(t).allFinite();
+        if (!s.usable[size_t(t)]) continue;
         const aam::Shape tracked = clip.landmarks.row(t).transpose();
         s.landmarks.row(t) = aam::alignSimilarity(tracked, aam.meanShape()).apply(tracked).cast<double>().transpose();
     }
-    s.usable = clip.usable;
-    if (s.visual.rows() != s.audio.rows())
-        throw std::invalid_argument("clip '" + clip.id + "' has no AAM parameters in the corpus (add them with "
-                                    "`mouthpiece aam project`)");
     return s;
 }
 
 RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::AamModel& aam,
                    const ProtocolConfig& config, const io::Corpus* strangers, const RunHooks& hooks) {
     config.validate();
-    // The running normaliser's prior from this run's training clips only.
-    const audio::RunningCmvnParams cmvn = synth::cmvnPrior(corpus, split.train);
-    const synth::TrainingSequences seqs =
-        synth::trainingSequences(corpus, split.train, cmvn, config.sgplvm.minSegment);
-    std::vector<EvalSequence> train(seqs.audio.size());
-    for (size_t i = 0; i < train.size(); ++i)
-        train[i].audio = toDouble(seqs.audio[i]), train[i].visual = toDouble(seqs.visual[i]);
-    std::vector<EvalSequence> test, strangerSeqs;
-    for (const auto& id : split.test) {
-        const io::CorpusClip* clip = corpus.find(id);
-        if (!clip) throw std::invalid_argument("test clip '" + id + "' is not in the corpus");
-        test.push_back(evalSequenceOf(*clip, cmvn, aam));
+    const std::vector<train::TrainingClip> trainClips = train::loadTrainingClips(corpus, split.train, {}),
+                                           testClips = train::loadTrainingClips(corpus, split.test, {});
+    // The front end's normaliser from this run's training clips only.
+    const synth::FrontEndConfig front = train::frontEndOf(trainClips);
+    const synth::FrameRates rates = synth::FrameRates::of(front.fbank, synth::Model::kVideoFps);
+    std::vector<EvalSequence> train, test, strangerSeqs;
+    for (const auto& c : trainClips) train.push_back(evalSequenceOf(c, front, aam));
+    for (const auto& c : testClips) test.push_back(evalSequenceOf(c, front, aam));
+    if (strangers) {
+        std::vector<std::string> ids;
+        for (const auto& c : strangers->clips) ids.push_back(c.id);
+        for (const auto& c : train::loadTrainingClips(*strangers, ids, {})) strangerSeqs.push_back(evalSequenceOf(c, front, aam));
     }
-    if (strangers)
-        for (const auto& clip : strangers->clips) strangerSeqs.push_back(evalSequenceOf(clip, cmvn, aam));
     const LandmarkReconstruction reconstruct = [&aam](const Eigen::VectorXf& c) { return aam.shapeFromParams(c); };
 
     RunResult result;
@@ -334,27 +348,32 @@ RunResult runSplit(const RunSplit& split, const io::Corpus& corpus, const aam::A
         if (hooks.onMethodDone) hooks.onMethodDone(name);
     };
 
-    SgplvmMethod::Options sgOptions{config.sgplvm, {}, hooks.onSgplvmIteration};
-    sgOptions.training.sgplvm.seed = split.seed;
-    SgplvmMethod sgplvm(aam, sgOptions);
-    auto others = baselines(split.seed);
+    std::unique_ptr<ModelMethod> model;  // one trained model serves every SGPLVM variant
+    auto others = comparisonBaselines(split.seed, rates, config.sgplvm.minSegment);
     for (const auto& name : config.methods) {
         if (isSgplvm(name)) {
-            // One trained model serves both initialisations.
-            if (!sgplvm.trained()) {
-                std::vector<Eigen::MatrixXd> audio, visual;
-                for (const auto& s : train) audio.push_back(s.audio), visual.push_back(s.visual);
-                sgplvm.train(audio, visual);
-                result.notes["sgplvm"] = "trained in " + std::to_string(int(sgplvm.trainingSeconds())) + " s on " +
-                                         std::to_string(seqs.frames) + " frames, final objective " +
-                                         sgplvm.model().info.at("final_objective");
+            if (!model) {
+                train::TrainOptions options = config.sgplvm;
+                options.seed = split.seed;
+                options.sgplvm.seed = split.seed;
+                options.threads = 1;  // runs go in parallel
+                train::TrainProgress progress;
+                progress.sgplvmIteration = hooks.onSgplvmIteration;
+                const auto start = std::chrono::steady_clock::now();
+                synth::Model m = train::trainModel(trainClips, aam, options, progress);
+                const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                result.notes["sgplvm"] = "trained in " + std::to_string(int(seconds)) + " s on " +
+                                         m.info.at("training_frames") + " frames, encoder best epoch " +
+                                         m.info.at("encoder_best_epoch") + ", final objective " +
+                                         m.info.at("final_objective");
+                model = std::make_unique<ModelMethod>(std::move(m));
             }
             if (name == "sgplvm-b")
-                sgplvm.setVariant(name, synth::LatentInit::Hmm, config.refineIterations);
+                model->setVariant(name, synth::LatentInit::Hmm, config.refineIterations);
             else
-                sgplvm.setVariant(name, synth::LatentInit::BackConstraint,
+                model->setVariant(name, synth::LatentInit::BackConstraint,
                                   name == "sgplvm-bc" ? 0 : config.refineIterations);
-            keep(name, sgplvm, scoreMethod(sgplvm, test, reconstruct));
+            keep(name, *model, scoreMethod(*model, test, reconstruct));
             continue;
         }
         AudioToVisual& method = *others.at(name);

@@ -3,8 +3,10 @@
 // subsampling of disjoint training and test clips; every method trained on
 // the same training clips and scored on the same test clips (evaluate.hpp);
 // the audio of every method is the raw corpus MFCC through the running CMVN
-// whose prior comes from that run's training clips, as a trained model file
-// would normalise it. Runs are independent, so they run in parallel, and each
+// The audio of every method is the clips' own recordings through the model
+// file's front end (log-mel frames every 10 ms, the running CMVN's prior from
+// that run's training clips), packed one row per video frame; each method
+// reads them at its own rate (eval/frame_rate_adapters.hpp). Runs are independent, so they run in parallel, and each
 // finished run is kept in its own file so that an interrupted evaluation
 // resumes where it stopped.
 #include <cstdint>
@@ -17,7 +19,8 @@
 #include "experiment/json.hpp"
 #include "io/corpus.hpp"
 #include "synth/synthesizer.hpp"
-#include "synth/train.hpp"
+#include "train/train_model.hpp"
+#include "train/training_clips.hpp"
 
 namespace mp::experiment {
 
@@ -26,6 +29,13 @@ namespace mp::experiment {
 // back-constraint alone, no refinement), voice-puppetry, mean, energy, ridge,
 // knn, mlp and tcn (learn/regressors.hpp: at most 2 future frames).
 const std::vector<std::string>& protocolMethodNames();
+// Every method of the comparison but the SGPLVM's variants, by protocol name:
+// the paper's 25 Hz baselines (their settings chosen on validation) on the
+// video-rate audio, trained on runs of at least minSegment usable frames;
+// the neural ones at the encoder's rate on whole clips.
+std::map<std::string, std::unique_ptr<eval::AudioToVisual>> comparisonBaselines(uint64_t seed,
+                                                                                const synth::FrameRates& rates,
+                                                                                int minSegment);
 // The four scores of every method (evaluate.hpp), as named in results.json.
 const std::vector<std::string>& protocolMetricNames();  // rms_aam, lmd_px, mouth_corr, rms_delta
 
@@ -34,13 +44,13 @@ struct ProtocolConfig {
     size_t trainCount = 50, testCount = 20;
     uint64_t seed = 1;  // run r uses seed + r for its split and every method's own randomness
     std::vector<std::string> methods = protocolMethodNames();
-    synth::TrainOptions sgplvm;   // SGPLVM A and B share one trained model per run
+    train::TrainOptions sgplvm;   // the model file's training (encoder and SGPLVM); its variants share one model per run
     int refineIterations = 20;    // eq. 9 refinement at synthesis
     void validate() const;        // throws std::invalid_argument naming the problem
     Json toJson() const;      // the settings, for results.json
 };
 
-// Clips that can take part: MFCC and AAM parameters present and at least one
+// Clips that can take part: AAM parameters present and at least one
 // training segment of sgplvm.minSegment usable frames. Corpus order.
 std::vector<std::string> evaluableClips(const io::Corpus& corpus, int minSegment);
 
@@ -95,11 +105,12 @@ Json summarize(const std::vector<RunResult>& runs, const ProtocolConfig& config)
 // {"runs": [...], "summary": {...}} with the protocol settings under summary.protocol.
 Json resultsJson(const std::vector<RunResult>& runs, const ProtocolConfig& config);
 
-// A test sequence: the clip's raw MFCC normalised from its first frame with
-// `cmvn`, its AAM parameters, usable flags and tracked landmarks aligned
-// (similarity, per frame) to the AAM's mean shape, where the landmarks of
-// predicted parameters are.
-eval::EvalSequence evalSequenceOf(const io::CorpusClip& clip, const audio::RunningCmvnParams& cmvn,
-                            const aam::AamModel& aam);
+// A sequence of the comparison: the clip's own recording through `front`,
+// packed one row per video frame (synth::packPerVideoFrame), its AAM
+// parameters (NaN where not usable, and those frames not scored) and tracked
+// landmarks aligned (similarity, per frame) to the AAM's mean shape, where
+// the landmarks of predicted parameters are.
+eval::EvalSequence evalSequenceOf(const train::TrainingClip& clip, const synth::FrontEndConfig& front,
+                                  const aam::AamModel& aam);
 
 }  // namespace mp::experiment

@@ -8,44 +8,13 @@
 
 namespace mp::learn {
 
-void FrameRates::validate() const {
-    if (audioPerVideo < 1 || audioPerVideo > 64) throw std::invalid_argument("FrameRates: audioPerVideo must be in [1, 64]");
-    if (!(audioCentre >= 0 && audioCentre < 64)) throw std::invalid_argument("FrameRates: audioCentre must be in [0, 64)");
-}
-
-double FrameRates::videoPosition(long n) const { return (double(n) + audioCentre) / audioPerVideo - 0.5; }
-
-long FrameRates::nearestAudioFrame(long t) const {
-    return std::max(0L, std::lround((double(t) + 0.5) * audioPerVideo - audioCentre));
-}
-
-long FrameRates::videoFrames(long audioFrames) const {
-    long t = 0;
-    while (nearestAudioFrame(t) < audioFrames) ++t;
-    return t;
-}
-
-Eigen::MatrixXd visualAtAudioFrames(const Eigen::MatrixXd& visual, long audioFrames, const FrameRates& rates) {
-    if (visual.rows() == 0) throw std::invalid_argument("visualAtAudioFrames: no video frames");
-    const double last = double(visual.rows() - 1);
-    Eigen::MatrixXd out(audioFrames, visual.cols());
-    for (long n = 0; n < audioFrames; ++n) {
-        const double v = std::clamp(rates.videoPosition(n), 0.0, last);
-        const Eigen::Index i = Eigen::Index(std::floor(v));
-        const double w = v - double(i);
-        out.row(n) = w == 0 ? visual.row(i) : Eigen::RowVectorXd((1 - w) * visual.row(i) + w * visual.row(i + 1));
-        if (!out.row(n).allFinite()) out.row(n).setConstant(std::numeric_limits<double>::quiet_NaN());
-    }
-    return out;
-}
-
 void NeuralRegressor::Options::validate() const {
     rates.validate();
     const std::string who = architecture == Architecture::Mlp ? "mlp: " : "tcn: ";
     if (past < 0) throw std::invalid_argument(who + "past must be >= 0");
-    if (future < 0 || future > 2 * rates.audioPerVideo)
+    if (future < 0 || future > 2 * rates.perVideoFrame)
         throw std::invalid_argument(who + "future must be in [0, 2 video frames] = [0, " +
-                                    std::to_string(2 * rates.audioPerVideo) + "] audio frames");
+                                    std::to_string(2 * rates.perVideoFrame) + "] audio frames");
     if (!(validationFraction >= 0 && validationFraction < 1))
         throw std::invalid_argument(who + "validationFraction must be in [0, 1)");
     training.validate();
@@ -63,9 +32,9 @@ namespace {
 
 nn::Frames toFrames(const Eigen::MatrixXd& m) { return m.cast<float>(); }
 
-void requirePairs(const std::string& method, const FrameRates& rates, const std::vector<Eigen::MatrixXd>& audio,
+void requirePairs(const std::string& method, const synth::FrameRates& rates, const std::vector<Eigen::MatrixXd>& audio,
                   const std::vector<Eigen::MatrixXd>& visual) {
-    if (rates.audioPerVideo == 1) return eval::requireTrainingPairs(method, audio, visual);
+    if (rates.perVideoFrame == 1) return eval::requireTrainingPairs(method, audio, visual);
     const std::string where = method + " train: ";
     if (audio.empty() || audio.size() != visual.size())
         throw std::invalid_argument(where + "needs as many (> 0) audio as visual sequences");
@@ -105,7 +74,7 @@ void NeuralRegressor::train(const std::vector<Eigen::MatrixXd>& audio, const std
     for (size_t i = 0; i < audio.size(); ++i) {
         Sample s;
         s.inputs = toFrames(audioScale_.apply(audio[i]));
-        const Eigen::MatrixXd z = visualAtAudioFrames(visual[i], audio[i].rows(), options_.rates);
+        const Eigen::MatrixXd z = synth::visualAtEncoderFrames(visual[i], audio[i].rows(), options_.rates);
         Eigen::MatrixXd scaled = (z.rowwise() - visualMean_).array().rowwise() / visualScale_.array();
         s.mask.resize(size_t(z.rows()));
         for (Eigen::Index t = 0; t < z.rows(); ++t) {
@@ -136,7 +105,7 @@ Eigen::MatrixXd NeuralRegressor::predict(const Eigen::MatrixXd& audio) const {
     const nn::Frames out = network_.forward(toFrames(audioScale_.apply(audio)));
     const long V = options_.rates.videoFrames(long(audio.rows()));
     Eigen::MatrixXd z(V, out.cols());
-    for (long t = 0; t < V; ++t) z.row(t) = out.row(options_.rates.nearestAudioFrame(t)).cast<double>();
+    for (long t = 0; t < V; ++t) z.row(t) = out.row(options_.rates.encoderFrame(t)).cast<double>();
     return (z.array().rowwise() * visualScale_.array()).rowwise() + visualMean_.array();
 }
 
@@ -145,12 +114,12 @@ Eigen::MatrixXd NeuralRegressor::predict(const Eigen::MatrixXd& audio) const {
 // learning rate, width, depth, past context, batch size and epochs. Dropout
 // and AdamW's decay mattered most; with them the TCN's lowest validation loss
 // comes late (epoch 60-80 of 100), so 100 epochs with early stopping suffice.
-NeuralRegressor::Options mlpOptions(const FrameRates& rates, uint64_t seed) {
+NeuralRegressor::Options mlpOptions(const synth::FrameRates& rates, uint64_t seed) {
     NeuralRegressor::Options o;
     o.architecture = NeuralRegressor::Architecture::Mlp;
     o.rates = rates;
-    o.past = 3 * rates.audioPerVideo;
-    o.future = 2 * rates.audioPerVideo;
+    o.past = 3 * rates.perVideoFrame;
+    o.future = 2 * rates.perVideoFrame;
     o.encoder.dropout = 0.4;
     o.encoder.weightDecay = 1;
     o.encoder.seed = seed;
@@ -162,11 +131,11 @@ NeuralRegressor::Options mlpOptions(const FrameRates& rates, uint64_t seed) {
     return o;
 }
 
-NeuralRegressor::Options tcnOptions(const FrameRates& rates, uint64_t seed) {
+NeuralRegressor::Options tcnOptions(const synth::FrameRates& rates, uint64_t seed) {
     NeuralRegressor::Options o;
     o.architecture = NeuralRegressor::Architecture::Tcn;
     o.rates = rates;
-    o.future = 2 * rates.audioPerVideo;
+    o.future = 2 * rates.perVideoFrame;
     o.encoder.dropout = 0.3;
     o.encoder.weightDecay = 5;
     o.encoder.seed = seed;

@@ -7,44 +7,25 @@
 //   tcn  causal dilated TCN (5 residual blocks of 64 channels, kernel 3)
 // Future context is at most 2 video frames (80 ms at 25 fps).
 //
-// Audio may come at r frames per video frame (r = 1: aligned 25 Hz features;
-// r = 4: a 10 ms hop). Audio frame n is centred at (n + audioCentre) hops
-// from the start; video frame t at (t + 0.5) r hops. Training targets of
-// audio frame n are the visual parameters linearly interpolated at its
-// centre, (n + audioCentre) / r - 0.5 in video frames (clamped to the clip);
-// the prediction for video frame t is the output at the audio frame nearest
-// its centre, round((t + 0.5) r - audioCentre). For r = 1, audioCentre = 0.5
-// these are frame t itself; for r = 4 with 25 ms windows (audioCentre 1.25)
-// it is audio frame 4t + 1, centred 2.5 ms after video frame t's centre.
+// Audio may come at r frames per video frame (synth/frame_rates.hpp: r = 1
+// for aligned 25 Hz features, r = 4 for a 10 ms hop): training targets are
+// the visual parameters interpolated at each audio frame's centre, and video
+// frame t is predicted by the audio frame nearest its centre.
 #include <string>
 
 #include "eval/audio_to_visual.hpp"
 #include "eval/features.hpp"
 #include "learn/trainer.hpp"
+#include "synth/frame_rates.hpp"
 
 namespace mp::learn {
-
-struct FrameRates {
-    int audioPerVideo = 1;     // r
-    double audioCentre = 0.5;  // centre of audio frame 0, in audio hops
-
-    void validate() const;                        // std::invalid_argument
-    double videoPosition(long audioFrame) const;  // in video frames (t at video frame t's centre)
-    long nearestAudioFrame(long videoFrame) const;
-    // Video frames whose nearest audio frame is among `audioFrames`.
-    long videoFrames(long audioFrames) const;
-};
-
-// Rows of `visual` (video frames) at audio frame n's centre, linearly
-// interpolated; a row is NaN where an interpolated neighbour is not finite.
-Eigen::MatrixXd visualAtAudioFrames(const Eigen::MatrixXd& visual, long audioFrames, const FrameRates& rates);
 
 class NeuralRegressor : public eval::AudioToVisual {
 public:
     enum class Architecture { Mlp, Tcn };
     struct Options {
         Architecture architecture = Architecture::Tcn;
-        FrameRates rates;
+        synth::FrameRates rates;
         int past = 3;    // audio frames of the MLP's window before the frame
         int future = 2;  // audio frames of look-ahead (at most 2 video frames)
         std::vector<int> hidden = {256, 256};       // MLP
@@ -82,7 +63,7 @@ private:
 };
 
 // The baselines' settings (chosen on GRID s1 training clips, see regressors.cpp).
-NeuralRegressor::Options mlpOptions(const FrameRates& rates = {}, uint64_t seed = 1);
-NeuralRegressor::Options tcnOptions(const FrameRates& rates = {}, uint64_t seed = 1);
+NeuralRegressor::Options mlpOptions(const synth::FrameRates& rates = {}, uint64_t seed = 1);
+NeuralRegressor::Options tcnOptions(const synth::FrameRates& rates = {}, uint64_t seed = 1);
 
 }  // namespace mp::learn

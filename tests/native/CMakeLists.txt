@@ -35,6 +35,7 @@ add_executable(mp_tests
   test_stats_hmm.cpp
   test_stats_significance.cpp
   test_synth.cpp
+  test_synth_frame_rates.cpp
   test_common.cpp
   test_hostile.cpp
 )

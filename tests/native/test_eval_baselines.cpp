@@ -82,7 +82,9 @@ TEST(EvalBaselines, EnergyRegressionFollowsLoudness) {
     Eigen::MatrixXd visual(50, 2);
     visual.col(0) = 2 * audio.col(0).array() + 1;  // mouth opens with c0
     visual.col(1) = -audio.col(0);
-    EnergyRegression energy;
+    EnergyRegression::Options c0;
+    c0.energyColumn = 0;
+    EnergyRegression energy(c0);
     energy.train({audio}, {visual});
     EXPECT_LT((energy.predict(audio) - visual).cwiseAbs().maxCoeff(), 1e-8);
     // Only c0 matters: the other coefficients change nothing.
@@ -93,6 +95,15 @@ TEST(EvalBaselines, EnergyRegressionFollowsLoudness) {
     bad.energyColumn = 20;
     EnergyRegression wrongColumn(bad);
     EXPECT_THROW(wrongColumn.train({audio}, {visual}), std::invalid_argument);
+
+    // By default loudness is the mean of the columns (log-mel bands): a
+    // mouth that opens with it is followed, whatever the spectral shape.
+    Eigen::VectorXd loudness = audio.rowwise().mean();
+    Eigen::MatrixXd opening(50, 1);
+    opening.col(0) = 3 * loudness.array() - 2;
+    EnergyRegression byMean;
+    byMean.train({audio}, {opening});
+    EXPECT_LT((byMean.predict(audio) - opening).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(EvalBaselines, MeanFaceAndNearestNeighbour) {
@@ -157,4 +168,15 @@ TEST(EvalBaselines, RejectBadInput) {
     NearestNeighbour::Options o;
     o.k = 0;
     EXPECT_THROW(NearestNeighbour{o}, std::invalid_argument);
+}
+
+TEST(EvalFeatures, ContextWindowsClampAtTheEnds) {
+    std::mt19937_64 rng(9);
+    const Eigen::MatrixXd U = gaussianMatrix(7, 5, rng);
+    const Eigen::MatrixXd W = mp::eval::contextWindows(U, 1, 2);
+    ASSERT_EQ(W.cols(), 20);
+    EXPECT_EQ(W.row(0).segment(0, 5), U.row(0));   // clamped past
+    EXPECT_EQ(W.row(0).segment(5, 5), U.row(0));   // the frame itself
+    EXPECT_EQ(W.row(6).segment(15, 5), U.row(6));  // clamped future
+    EXPECT_EQ(W.row(3).segment(10, 5), U.row(4));
 }

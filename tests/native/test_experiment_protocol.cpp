@@ -1,7 +1,8 @@
 // The evaluation protocol end to end on real data, reduced: a corpus of 8
-// GRID s1 clips built here (dlib landmarks, MFCC), a small AAM trained on
-// them, the clips projected onto it, then one run of every method on 6
-// training and 2 test clips, with 2 clips of other speakers as strangers.
+// GRID s1 clips built here (dlib landmarks), a small AAM trained on them, the
+// clips projected onto it, then one run of every method (a small model file
+// trained from the clips' audio among them) on 6 training and 2 test clips,
+// with 2 clips of other speakers as strangers.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,7 +69,8 @@ mp::experiment::ProtocolConfig reducedConfig() {
     c.sgplvm.sgplvm.maxIterations = 200;
     c.sgplvm.sgplvm.numInducing = 40;
     c.sgplvm.sgplvm.dynamicsInducing = 20;
-    c.sgplvm.sgplvm.mlpInitIterations = 300;
+    c.sgplvm.epochs = 10;
+    c.sgplvm.channels = 32;
     c.sgplvm.hmmStates = 100;
     c.refineIterations = 20;
     return c;

@@ -363,36 +363,11 @@ TEST(LearnTrain, BadSamplesAndOptionsAreRefused) {
     EXPECT_THROW(enc.forward({noise(5, 2, 1)}), std::invalid_argument);  // wrong width
 }
 
-TEST(LearnRegressors, FrameRatesMapVideoFramesToAudioFrames) {
-    const mp::learn::FrameRates one, four{4, 1.25};
-    for (long t = 0; t < 80; ++t) {
-        EXPECT_EQ(one.nearestAudioFrame(t), t);
-        EXPECT_DOUBLE_EQ(one.videoPosition(t), double(t));
-        // 10 ms hop, 25 ms windows: frame 4t + 1 is centred at 40t + 22.5 ms, video frame t at 40t + 20.
-        EXPECT_EQ(four.nearestAudioFrame(t), 4 * t + 1);
-        EXPECT_DOUBLE_EQ(four.videoPosition(4 * t + 1), double(t) + 2.5 / 40);
-    }
-    EXPECT_EQ(one.videoFrames(75), 75);
-    EXPECT_EQ(four.videoFrames(298), 75);  // 3 s of audio: floor((3000 - 25) / 10) + 1 frames
-    EXPECT_EQ(four.videoFrames(301), 75);
-    EXPECT_EQ(four.videoFrames(302), 76);
-    Eigen::MatrixXd visual(4, 1);
-    visual << 0, 10, 20, 30;
-    const Eigen::MatrixXd z = mp::learn::visualAtAudioFrames(visual, 16, four);
-    EXPECT_DOUBLE_EQ(z(0, 0), 0);       // before video frame 0's centre: clamped
-    EXPECT_DOUBLE_EQ(z(3, 0), 5.625);   // (3 + 1.25) / 4 - 0.5 = 0.5625 video frames
-    EXPECT_DOUBLE_EQ(z(5, 0), 10.625);
-    EXPECT_DOUBLE_EQ(z(15, 0), 30);     // after the last: clamped
-    visual(2, 0) = std::nan("");
-    const Eigen::MatrixXd holes = mp::learn::visualAtAudioFrames(visual, 16, four);
-    EXPECT_TRUE(std::isfinite(holes(5, 0)) == false && std::isfinite(holes(3, 0)));
-}
-
 TEST(LearnRegressors, LearnFromAudioAtFourFramesPerVideoFrame) {
     // 100 Hz "audio": 3 slow sinusoids of random frequency and phase; video
     // frame t shows g at its centre, audio time 4t + 0.75, where g is a
     // nonlinear function of the audio then and 2 frames before.
-    const mp::learn::FrameRates rates{4, 1.25};
+    const mp::synth::FrameRates rates{4, 1.25};
     auto make = [&](uint64_t seed, Eigen::MatrixXd& audio, Eigen::MatrixXd& visual) {
         std::mt19937_64 rng(seed);
         std::uniform_real_distribution<double> freq(0.03, 0.15), phase(0, 2 * M_PI);

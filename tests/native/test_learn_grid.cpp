@@ -1,23 +1,21 @@
 // The neural baselines on real speech: GRID s1 clips made into a corpus here
-// (dlib landmarks, cached in the build directory; MFCC at 25 Hz), projected
-// on the shipped model's AAM and centred per clip as `mouthpiece aam project`
-// does; mlp and tcn trained on 40 training clips as the protocol cuts them,
-// scored on 20 held-out clips (models/splits/test.txt) against ridge
-// regression with its validated penalty, on mouth-opening correlation.
+// (dlib landmarks, cached in the build directory), projected on the shipped
+// model's AAM and centred per clip as `mouthpiece aam project` does; the
+// comparison's mlp and tcn (log-mel frames every 10 ms) trained on 40
+// training clips, scored on 20 held-out clips (models/splits/test.txt)
+// against ridge regression (25 Hz, its validated penalty), on mouth-opening
+// correlation and RMS.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "aam/shape.hpp"
-#include "eval/baselines.hpp"
 #include "eval/evaluate.hpp"
+#include "experiment/protocol.hpp"
 #include "face/corpus_aam.hpp"
 #include "face/corpus_builder.hpp"
 #include "host/parallel.hpp"
-#include "learn/regressors.hpp"
-#include "synth/front_end.hpp"
 #include "synth/model.hpp"
-#include "synth/train.hpp"
+#include "train/training_clips.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -62,49 +60,31 @@ const Fixture& fixture() {
     return f;
 }
 
-// As the protocol scores a test clip: running-CMVN audio, tracked landmarks
-// brought to the AAM's reference pose.
-mp::eval::EvalSequence testSequence(const mp::io::CorpusClip& clip, const mp::audio::RunningCmvnParams& cmvn,
-                                    const mp::aam::AamModel& aam) {
-    mp::eval::EvalSequence s;
-    s.audio = mp::synth::normalizeRaw(clip.mfcc, cmvn).cast<double>();
-    s.visual = clip.aam.cast<double>();
-    s.landmarks = clip.landmarks.cast<double>();
-    for (Eigen::Index t = 0; t < clip.frames(); ++t) {
-        if (!clip.usable[size_t(t)]) continue;
-        const mp::aam::Shape tracked = clip.landmarks.row(t).transpose();
-        s.landmarks.row(t) = mp::aam::alignSimilarity(tracked, aam.meanShape()).apply(tracked).cast<double>().transpose();
-    }
-    s.usable = clip.usable;
-    return s;
-}
-
 }  // namespace
 
 TEST(LearnGrid, NeuralBaselinesBeatRidgeOnMouthOpening) {
     const Fixture& f = fixture();
     ASSERT_EQ(f.corpus.clips.size(), 60u);
-    const auto cmvn = mp::synth::cmvnPrior(f.corpus, f.train);
-    const auto seqs = mp::synth::trainingSequences(f.corpus, f.train, cmvn, 10);
-    std::vector<mp::eval::EvalSequence> train(seqs.audio.size()), test;
-    for (size_t i = 0; i < train.size(); ++i)
-        train[i].audio = seqs.audio[i].cast<double>(), train[i].visual = seqs.visual[i].cast<double>();
-    for (const auto& id : f.test) test.push_back(testSequence(*f.corpus.find(id), cmvn, f.aam));
+    // As the protocol does: the model file's front end from the training clips' own audio.
+    const auto trainClips = mp::train::loadTrainingClips(f.corpus, f.train, {});
+    const auto testClips = mp::train::loadTrainingClips(f.corpus, f.test, {});
+    const mp::synth::FrontEndConfig front = mp::train::frontEndOf(trainClips);
+    std::vector<mp::eval::EvalSequence> train, test;
+    for (const auto& c : trainClips) train.push_back(mp::experiment::evalSequenceOf(c, front, f.aam));
+    for (const auto& c : testClips) test.push_back(mp::experiment::evalSequenceOf(c, front, f.aam));
     const mp::eval::LandmarkReconstruction reconstruct = [&](const Eigen::VectorXf& c) {
         return f.aam.shapeFromParams(c);
     };
 
-    auto ridge = mp::eval::makeValidatedRidge();
-    const auto r = mp::eval::evaluateMethod(*ridge, train, test, reconstruct);
-    std::printf("%-6s rms_aam %.1f  lmd_px %.3f  mouth_corr %.3f  rms_delta %.1f  (%d training frames)\n", "ridge",
-                r.rmsAam, r.lmdPx, r.mouthCorr, r.rmsDelta, seqs.frames);
-    for (auto options : {mp::learn::mlpOptions(), mp::learn::tcnOptions()}) {
-        mp::learn::NeuralRegressor net(options);
-        const auto s = mp::eval::evaluateMethod(net, train, test, reconstruct);
-        std::printf("%-6s rms_aam %.1f  lmd_px %.3f  mouth_corr %.3f  rms_delta %.1f  (best epoch %d of %zu, %.0f s)\n",
-                    net.name().c_str(), s.rmsAam, s.lmdPx, s.mouthCorr, s.rmsDelta, net.training().bestEpoch,
-                    net.training().history.size(), net.training().seconds);
-        EXPECT_GT(s.mouthCorr, r.mouthCorr) << net.name();
-        EXPECT_LT(s.rmsAam, r.rmsAam) << net.name();
+    auto methods = mp::experiment::comparisonBaselines(1, mp::synth::FrameRates::of(front.fbank, 25), 10);
+    const auto r = mp::eval::evaluateMethod(*methods.at("ridge"), train, test, reconstruct);
+    std::printf("%-6s rms_aam %.1f  lmd_px %.3f  mouth_corr %.3f  rms_delta %.1f\n", "ridge", r.rmsAam, r.lmdPx,
+                r.mouthCorr, r.rmsDelta);
+    for (const char* name : {"mlp", "tcn"}) {
+        const auto s = mp::eval::evaluateMethod(*methods.at(name), train, test, reconstruct);
+        std::printf("%-6s rms_aam %.1f  lmd_px %.3f  mouth_corr %.3f  rms_delta %.1f\n", name, s.rmsAam, s.lmdPx,
+                    s.mouthCorr, s.rmsDelta);
+        EXPECT_GT(s.mouthCorr, r.mouthCorr) << name;
+        EXPECT_LT(s.rmsAam, r.rmsAam) << name;
     }
 }
