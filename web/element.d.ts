@@ -14,8 +14,7 @@ export interface MouthpieceFaceEventMap {
 /**
  * <mouthpiece-face>. Attributes: `model` (URL of the .mpm; default the
  * package's GRID model), `src` (an audio file, shown with player controls),
- * `microphone` (a button that starts the microphone), `lookahead` (frames,
- * default 0).
+ * `microphone` (a button that starts the microphone).
  */
 export declare class MouthpieceFaceElement extends HTMLElement {
   /** The TalkingFace behind the element; null while it is not in a document. */

@@ -6,11 +6,11 @@
 //
 // Attributes: model (URL of the .mpm; default the package's GRID model),
 // src (an audio file: the element shows player controls and the face speaks
-// it), microphone (shows a button that starts the microphone), lookahead
-// (frames, default 0: the back-constraint alone). Methods: attachMicrophone(),
-// attachMediaElement(el), decode(bytes), speak(audioBuffer), stop(); `face` is
-// the TalkingFace behind it. Every face on a page shares the model download,
-// the compiled WebAssembly and the AudioContext (face-resources.mjs).
+// it), microphone (shows a button that starts the microphone). Methods:
+// attachMicrophone(), attachMediaElement(el), decode(bytes), speak(audioBuffer),
+// stop(); `face` is the TalkingFace behind it. Every face on a page shares the
+// model download, the compiled WebAssembly and the AudioContext
+// (face-resources.mjs).
 // Events: `frame` (detail = { time, index, params, landmarks, variance, level,
 // contextTime, emitted }: time is the start of the frame's audio in seconds
 // from the start of the source, index counts frames at the synthesiser's rate
@@ -46,9 +46,8 @@ export class MouthpieceFaceElement extends HTMLElement {
 
   connectedCallback() {
     if (this.face) return;
-    const lookahead = this.hasAttribute('lookahead') ? Number(this.getAttribute('lookahead')) : undefined;
     const model = this.getAttribute('model');
-    const options = { ...(model && { model: new URL(model, document.baseURI).href }), ...(lookahead !== undefined && { lookahead }) };
+    const options = model ? { model: new URL(model, document.baseURI).href } : {};
     this.face = new TalkingFace(this.canvas, options);
     this.face.addEventListener('frame', (e) => this.dispatchEvent(new CustomEvent('frame', { detail: e.detail })));
     this.face.addEventListener('error', (e) => this.showError(e.error));

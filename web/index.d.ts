@@ -1,13 +1,9 @@
 // Type declarations of the mouthpiece package's main entry (web/index.mjs).
 
-/** Frames per second of the shipped model's results; a synthesiser's own rate is its `fps`. */
-export const FPS: 25;
-/** Look-ahead in frames a stream uses unless told otherwise (0: the back-constraint alone). */
-export const DEFAULT_LOOKAHEAD: number;
-/** Refinement iterations per frame a stream uses unless told otherwise (only with a look-ahead). */
-export const DEFAULT_STREAM_ITERATIONS: number;
-/** Refinement iterations of offline synthesis unless told otherwise (0). */
-export const DEFAULT_OFFLINE_ITERATIONS: 0;
+/** Refinement iterations of offline synthesis unless told otherwise (0: the encoder's output at its own rate). */
+export const DEFAULT_OFFLINE_ITERATIONS: number;
+/** The most refinement iterations a call accepts. */
+export const MAX_ITERATIONS: 1000;
 
 export interface CreateOptions {
   /** The model (.mpm) as bytes or a URL string (in Node also a file path); default: the bundled GRID s1 model. */
@@ -23,16 +19,14 @@ export interface CreateOptions {
 }
 
 export interface SynthesizeOptions {
-  /** Latent initialisation: back-constraint ('bc', default) or HMM/Viterbi ('hmm'). */
+  /** Latent initialisation: the encoder ('bc', default) or HMM/Viterbi ('hmm'; results at 25 fps). */
   init?: 'bc' | 'hmm';
-  /**
-   * Refinement iterations under the GP likelihood and dynamics (default DEFAULT_OFFLINE_ITERATIONS, 0:
-   * the initialisation kept, the fastest and on held-out GRID clips the most accurate with 'bc').
-   */
+  /** Refinement iterations under the GP likelihood and dynamics at 25 fps (default 0: none). */
   iterations?: number;
 }
 
 export interface SynthesisResult {
+  /** Frames per second of the rows: the synthesiser's, or 25 with init 'hmm' or refinement. */
   fps: number;
   frames: number;
   /** frames x paramCount AAM parameters, row-major. */
@@ -41,13 +35,6 @@ export interface SynthesisResult {
   landmarks: Float32Array;
   /** frames: GP predictive variance of the parameters. */
   variance: Float32Array;
-}
-
-export interface StreamOptions {
-  /** Frames of future audio used to refine each frame (default DEFAULT_LOOKAHEAD, 0: back-constraint only). */
-  lookahead?: number;
-  /** Refinement iterations per frame (default DEFAULT_STREAM_ITERATIONS). */
-  iterations?: number;
 }
 
 export interface StreamFrame {
@@ -94,14 +81,12 @@ export interface Appearance {
 }
 
 export declare class SynthStream {
-  /** Frames per second (the model's). */
+  /** Frames per second (the model's: 100 for the shipped one). */
   readonly fps: number;
-  readonly lookahead: number;
-  readonly iterations: number;
-  /** Frames of audio after a frame's own that it waits for (back-constraint context + look-ahead). */
-  readonly latencyFrames: number;
-  /** Audio after the start of a frame that must arrive before it comes out, ms ((latencyFrames + 1) * 1000 / fps). */
+  /** Audio after the start of a frame that must arrive before it comes out, ms (the encoder's future frames and one analysis window). */
   readonly latencyMs: number;
+  /** The vocal tract length warp the front end applies now (1 without VTLN). */
+  readonly warp: number;
   /** The rate fixed by the first push, or null before it. */
   readonly sampleRate: number | null;
   /**
@@ -122,7 +107,7 @@ export declare class Synthesizer {
   readonly info: Record<string, string>;
   /** Offline synthesis of a whole mono recording (8-96 kHz). */
   synthesize(pcm: Float32Array, sampleRate: number, options?: SynthesizeOptions): SynthesisResult;
-  stream(options?: StreamOptions): SynthStream;
+  stream(): SynthStream;
   appearance(): Appearance;
   /** The AAM's own texture of `params`: RGB (0..255) at each texture pixel, pixels[k] = y*width + x. */
   textureFromParams(params: Float32Array): { rgb: Float32Array; pixels: Int32Array };

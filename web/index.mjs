@@ -6,23 +6,13 @@
 import { fetchBytes } from './fetch-bytes.mjs';
 import { loadCore } from './mouthpiece-core.mjs';
 
-export const FPS = 25;
-// Live look-ahead by default: none. Each frame is then the back-constraint's
-// X* = g(Y*) alone, which on held-out GRID clips follows the mouth better than
-// refining it under the audio GP and the dynamics (tools/bench/bench_stream.cpp,
-// models/README.md) and waits for the least audio.
-export const DEFAULT_LOOKAHEAD = 0;
-// Streaming refinement iterations per frame by default, used only with a
-// look-ahead (see tools/bench/bench_synth.mjs for the cost per iteration count).
-export const DEFAULT_STREAM_ITERATIONS = 5;
-// Offline synthesis keeps the back-constraint's latent points unrefined by
-// default: on the held-out clips that is both faster and more accurate than
-// the paper's 20 iterations (models/README.md), as for the CLI.
+// Offline refinement iterations by default: none. The encoder's output alone,
+// at its own rate (100 fps), follows the mouth better on held-out GRID clips
+// than the paper's refinement at 25 fps (tools/bench/bench_stream.cpp,
+// models/README.md), and costs the least.
 export const DEFAULT_OFFLINE_ITERATIONS = 0;
-// Bounds on the integer options (the core holds them to the same):
-// 250 frames of look-ahead is 10 s of latency; 1000 iterations is far past
-// where refinement stops improving.
-export const MAX_LOOKAHEAD = 250;
+// The bound on refinement iterations (the core holds it too): 1000 is far
+// past where refinement stops improving.
 export const MAX_ITERATIONS = 1000;
 
 const DEFAULT_MODEL = '../models/grid-s1.mpm';  // relative to this module
@@ -158,7 +148,8 @@ export class Synthesizer {
   /**
    * Offline synthesis of a whole mono recording at any rate in 8-96 kHz:
    * `{ fps, frames, params, landmarks, variance }`, params frames x paramCount
-   * and landmarks frames x 2*landmarkCount (x0, y0, ... in video pixels), row-major.
+   * and landmarks frames x 2*landmarkCount (x0, y0, ... in video pixels), row-major;
+   * at the synthesiser's fps, or 25 with `init: 'hmm'` or refinement `iterations`.
    */
   synthesize(pcm, sampleRate, { init = 'bc', iterations = DEFAULT_OFFLINE_ITERATIONS } = {}) {
     const model = this.#live('synthesize');
@@ -167,20 +158,18 @@ export class Synthesizer {
     if (init !== 'bc' && init !== 'hmm') fail(`synthesize: init must be 'bc' or 'hmm', got ${init}`);
     requireInt(iterations, 'synthesize: iterations', MAX_ITERATIONS);
     const r = model.synthesize(pcm, sampleRate, init, iterations);
-    return { fps: this.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
+    return { fps: r.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
   }
 
-  /**
-   * A live stream: `lookahead` frames of future audio refine each frame (0,
-   * the default: back-constraint only), `iterations` refinement steps per frame.
-   */
-  stream({ lookahead = DEFAULT_LOOKAHEAD, iterations = DEFAULT_STREAM_ITERATIONS } = {}) {
+  /** A live stream: push audio as it arrives, get each frame once its audio is in. */
+  stream(...options) {
+    // The look-ahead and refinement options of 0.1 are gone: the model's encoder
+    // fixes the look-ahead (latencyMs). Refused rather than ignored.
+    if (options.length > 0) fail('stream: takes no options (the look-ahead is the model\'s own; see latencyMs)');
     const model = this.#live('stream');
     const streams = this.#streams;
     let ref = null;
-    const stream = new SynthStream(this.#core, model, requireInt(lookahead, 'stream: lookahead', MAX_LOOKAHEAD),
-                                   requireInt(iterations, 'stream: iterations', MAX_ITERATIONS),
-                                   () => streams.delete(ref), this);
+    const stream = new SynthStream(this.#core, model, () => streams.delete(ref), this);
     ref = typeof WeakRef === 'function' ? new WeakRef(stream) : { deref: () => stream };
     streams.add(ref);
     return stream;
@@ -218,18 +207,18 @@ export class SynthStream {
   #onDispose;
   #owner;  // the synthesiser, kept alive while this stream is
 
-  constructor(core, model, lookahead, iterations, onDispose, owner) {
+  constructor(core, model, onDispose, owner) {
     this.#owner = owner;
     this.#core = core;
     this.#model = model;
     this.fps = model.fps;
-    this.lookahead = lookahead;
-    this.iterations = iterations;
     this.#onDispose = onDispose;
     // Probed on a throwaway stream so it is known before the first push
     // (which fixes the sample rate); the value does not depend on the rate.
-    const probe = new core.SynthStream(model, 16000, lookahead, iterations);
-    this.latencyFrames = probe.latencyFrames;
+    // latencyMs: audio after the start of a frame that must arrive before the
+    // frame comes out (the encoder's future frames and one analysis window).
+    const probe = new core.SynthStream(model, 16000);
+    this.latencyMs = probe.latencySeconds * 1000;
     probe.delete();
     const handle = this.#handle;
     collected.register(this, () => {  // captures the handle and the callback, never `this`
@@ -239,13 +228,9 @@ export class SynthStream {
     }, this);
   }
 
-  /**
-   * Milliseconds of audio after the start of a frame that must arrive before
-   * that frame comes out (its own frame, the back-constraint's context and
-   * the look-ahead; the resampler adds a few samples).
-   */
-  get latencyMs() {
-    return ((this.latencyFrames + 1) * 1000) / this.fps;
+  /** The vocal tract length warp the stream's front end applies now (1 without VTLN). */
+  get warp() {
+    return this.#handle.stream ? this.#handle.stream.warp : 1;
   }
 
   /** The rate fixed by the first push, or null before it. */
@@ -283,7 +268,7 @@ export class SynthStream {
     if (this.#sampleRate !== null && sampleRate !== this.#sampleRate)
       fail(`push: sample rate changed from ${this.#sampleRate} to ${sampleRate} Hz mid-stream; create a new stream`);
     if (!this.#handle.stream) {
-      this.#handle.stream = new this.#core.SynthStream(this.#model, sampleRate, this.lookahead, this.iterations);
+      this.#handle.stream = new this.#core.SynthStream(this.#model, sampleRate);
       this.#sampleRate = sampleRate;
     }
     return this.#call(() => this.#handle.stream.push(chunk));

@@ -13,10 +13,6 @@ export declare class FaceError extends Error {
 export interface TalkingFaceOptions {
   /** The model (.mpm) as a URL or bytes; default the package's GRID s1 model. Faces given the same URL share one download. */
   model?: string | URL | Uint8Array | ArrayBuffer;
-  /** Frames of look-ahead of the live synthesiser (default 0: the back-constraint alone). */
-  lookahead?: number;
-  /** Refinement iterations per frame, used only with a look-ahead (default 5). */
-  iterations?: number;
 }
 
 /** One synthesised frame, as the `frame` events carry it. */

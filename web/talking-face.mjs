@@ -19,7 +19,6 @@
 import { FaceError } from './face-error.mjs';
 import { acquireAudioContext, loadModel, loadWasm, releaseAudioContext } from './face-resources.mjs';
 import { FrameRing } from './frame-ring.mjs';
-import { DEFAULT_LOOKAHEAD } from './index.mjs';
 import { FaceRenderer } from './renderer.mjs';
 import { FrameTimeline } from './timeline.mjs';
 
@@ -65,12 +64,11 @@ const elementSources = new WeakMap();
 export class TalkingFace extends EventTarget {
   #pong = null;  // the waiting ping's resolver
 
-  // `options`: model (URL string or bytes), lookahead (frames; default the
-  // package's, 0), iterations (refinement per frame; default the package's).
-  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href, lookahead = DEFAULT_LOOKAHEAD, iterations } = {}) {
+  // `options`: model (URL string or bytes).
+  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href } = {}) {
     super();
     this.canvas = canvas;
-    this.options = { model, lookahead, iterations };
+    this.options = { model };
     // synthMs: synthesiser time over all `frames`; lostFrames: overwritten in
     // shared memory before this page read them; draws, lateDraws: display
     // frames of a played source, and those whose frame had not arrived (the
@@ -147,7 +145,7 @@ export class TalkingFace extends EventTarget {
     const { modelBytes: model, wasmModule, appearance: a } = this;
     const make = (ring) => new AudioWorkletNode(ctx, 'mouthpiece-synth', {
       numberOfInputs: 1, numberOfOutputs: 1, outputChannelCount: [1],
-      processorOptions: { model, wasmModule, lookahead: this.options.lookahead, iterations: this.options.iterations, ring: ring?.options },
+      processorOptions: { model, wasmModule, ring: ring?.options },
     });
     if (globalThis.crossOriginIsolated) {
       const ring = FrameRing.create({ seconds: RING_SECONDS, fps: this.fps, paramCount: a.paramCount, landmarkFloats: 2 * a.pointCount });

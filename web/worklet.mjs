@@ -31,8 +31,7 @@ const QUANTUM = 128;  // samples per process() call
 class MouthpieceProcessor extends AudioWorkletProcessor {
   constructor({ processorOptions }) {
     super();
-    const { wasmModule, model, lookahead, iterations, ring } = processorOptions;
-    this.streamOptions = { lookahead, iterations };
+    const { wasmModule, model, ring } = processorOptions;
     this.ring = ring ? new FrameRing(ring) : null;
     this.mono = new Float32Array(QUANTUM);
     this.synth = null;
@@ -64,7 +63,7 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
   // frames at every phase): the frame, the synthesiser's context and
   // look-ahead, the resampler's delay and the quantum it completes in.
   #probe() {
-    const stream = this.synth.stream(this.streamOptions);
+    const stream = this.synth.stream();
     const silence = new Float32Array(QUANTUM);
     let longest = 0;
     for (let pushed = QUANTUM; pushed <= sampleRate; pushed += QUANTUM) {
@@ -76,7 +75,7 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
 
   #newStream() {
     this.stream?.dispose();
-    this.stream = this.synth.stream(this.streamOptions);
+    this.stream = this.synth.stream();
     this.startTime = null;  // AudioContext time of the stream's first sample
     this.samples = 0;
     this.levels = new Map();  // frame index -> RMS, until the frame comes out

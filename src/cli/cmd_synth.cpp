@@ -16,9 +16,8 @@ namespace {
 
 // Streams the recording through the live synthesiser in 10 ms chunks, as a
 // microphone would deliver it.
-synth::SynthResult streamRecording(const synth::Model& model, const media::AudioData& audio, int lookahead,
-                                   int iterations) {
-    synth::StreamingSynthesizer stream(model, audio.sampleRate, lookahead, iterations);
+synth::SynthResult streamRecording(const synth::Model& model, const media::AudioData& audio) {
+    synth::StreamingSynthesizer stream(model, audio.sampleRate);
     std::vector<float> params, landmarks, variance;
     auto collect = [&](const synth::StreamFrame& f) {
         params.insert(params.end(), f.params, f.params + model.paramCount());
@@ -30,21 +29,33 @@ synth::SynthResult streamRecording(const synth::Model& model, const media::Audio
         stream.push(audio.samples.data() + i, std::min(chunk, audio.samples.size() - i), collect);
     stream.finish(collect);
     const Eigen::Index T = Eigen::Index(variance.size());
-    if (T == 0) throw std::invalid_argument("audio too short: not one 40 ms frame");
+    if (T == 0) throw std::invalid_argument("audio too short: not one frame");
     using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     synth::SynthResult r;
+    r.fps = model.fps();
     r.params = Eigen::Map<RowMat>(params.data(), T, model.paramCount());
     r.landmarks = Eigen::Map<RowMat>(landmarks.data(), T, 2 * model.landmarkCount());
     r.variance = Eigen::Map<Eigen::VectorXf>(variance.data(), T);
     return r;
 }
 
+// The parameters at the video rate of the AAM (25 Hz) for rendering: the
+// frame nearest each video frame's centre.
+Eigen::MatrixXf atVideoRate(const synth::Model& model, const synth::SynthResult& r) {
+    if (r.fps <= synth::Model::kVideoFps) return r.params;
+    const synth::FrameRates rates = model.frameRates();
+    Eigen::MatrixXf out(rates.videoFrames(r.frames()), r.params.cols());
+    for (Eigen::Index t = 0; t < out.rows(); ++t) out.row(t) = r.params.row(rates.encoderFrame(t));
+    return out;
+}
+
 }  // namespace
 
 void defineSynth(CLI::App& app, SynthArgs& args) {
     app.footer(
-        "Synthesises the face for a recording: MFCC -> latent points (back-constraint or HMM/Viterbi "
-        "initialisation, refined under the GP likelihood and dynamics) -> AAM parameters -> landmarks.");
+        "Synthesises the face for a recording: log-mel frames every 10 ms -> the encoder's latent points -> AAM "
+        "parameters -> landmarks, at 100 frames per second (CSV rows); --init hmm or --iterations N give the "
+        "paper's SGPLVM B or refined A at the video rate (25 Hz). The video is rendered at 25 fps.");
     app.add_option("MODEL", args.model, "a model file (.mpm)")->required();
     app.add_option("IN", args.input, "audio: WAV/FLAC, or a video file's audio track")->required();
     CLI::Option* video =
@@ -58,25 +69,22 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
     app.add_option("--landmarks", args.landmarksCsv,
                    "write the landmarks (frame,x0,y0,...,x67,y67) in video-frame pixels")
         ->type_name("LM.csv");
-    app.add_option("--init", args.init, "latent initialisation: back-constraint (SGPLVM A) or HMM/Viterbi (SGPLVM B)")
-        ->type_name("bc|hmm")
-        ->check(parsedBy(synth::parseLatentInit, "bc|hmm"));
-    app.add_option("--lookahead", args.lookahead,
-                   "stream the audio through the live synthesiser with K frames of look-ahead (0: back-constraint "
-                   "only); without it the whole recording is synthesised offline")
-        ->type_name("K")
-        ->check(between(0, synth::kMaxLookahead));
-    app.add_option("--iterations", args.iterations,
-                   "refinement iterations under the GP likelihood and dynamics (default: 0 offline, the "
-                   "back-constraint alone, which is the most accurate on held-out GRID clips; 5 per frame with "
-                   "--lookahead)")
-        ->type_name("N")
-        ->check(between(0, synth::kMaxRefineIterations));
+    CLI::Option* init =
+        app.add_option("--init", args.init, "latent initialisation: the encoder (SGPLVM A) or HMM/Viterbi (SGPLVM B)")
+            ->type_name("bc|hmm")
+            ->check(parsedBy(synth::parseLatentInit, "bc|hmm"));
+    CLI::Option* iterations =
+        app.add_option("--iterations", args.iterations,
+                       "refinement iterations under the GP likelihood and dynamics (0: none, the most accurate on "
+                       "held-out clips)")
+            ->type_name("N")
+            ->check(between(0, synth::kMaxRefineIterations));
+    app.add_flag("--stream", args.stream, "stream the audio through the live synthesiser in 10 ms chunks")
+        ->excludes(init)
+        ->excludes(iterations);
     app.callback([&args] {
         if (args.video.empty() && args.paramsCsv.empty() && args.landmarksCsv.empty())
             throw CLI::ValidationError("nothing to write: give -o OUT.mp4, --params and/or --landmarks");
-        if (args.lookahead && args.init != "bc")
-            throw CLI::ValidationError("--lookahead", "streaming synthesis initialises from the back-constraint");
     });
 }
 
@@ -85,12 +93,12 @@ int runSynth(const SynthArgs& args) {
     const media::AudioData audio = media::readAudio(args.input);
     const auto start = std::chrono::steady_clock::now();
     synth::SynthResult r;
-    if (args.lookahead) {
-        r = streamRecording(model, audio, *args.lookahead, refinementIterations(args));
+    if (args.stream) {
+        r = streamRecording(model, audio);
     } else {
         synth::SynthOptions opt;
         opt.init = synth::parseLatentInit(args.init);
-        opt.refineIterations = refinementIterations(args);
+        opt.refineIterations = args.iterations;
         r = synth::synthesize(model, audio.samples.data(), audio.samples.size(), audio.sampleRate, opt);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -99,10 +107,11 @@ int runSynth(const SynthArgs& args) {
     if (!args.video.empty()) {
         RenderOptions opt = args.render;
         opt.audioPath = args.input;
-        renderParamsVideo(model.aam, r.params, args.video, opt);
+        opt.fps = synth::Model::kVideoFps;
+        renderParamsVideo(model.aam, atVideoRate(model, r), args.video, opt);
     }
-    std::fprintf(stderr, "%d frames (%.2f s of audio) in %.3f s; mean predictive variance %.4g\n", r.frames(),
-                 r.frames() / synth::SynthResult::kFps, seconds, r.variance.mean());
+    std::fprintf(stderr, "%d frames at %g fps (%.2f s of audio) in %.3f s; mean predictive variance %.4g\n",
+                 r.frames(), r.fps, r.frames() / r.fps, seconds, r.variance.mean());
     return 0;
 }
 

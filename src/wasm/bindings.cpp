@@ -153,7 +153,7 @@ public:
 
     int paramCount() const { return model_->paramCount(); }
     int landmarkCount() const { return model_->landmarkCount(); }
-    double fps() const { return mp::synth::SynthResult::kFps; }
+    double fps() const { return model_->fps(); }  // of live and default offline synthesis
     // The file's provenance metadata ("info/..." keys without the prefix).
     val info() const {
         val out = val::object();
@@ -161,8 +161,8 @@ public:
         return out;
     }
 
-    // { frames, params: Float32Array(frames x P), landmarks: (frames x 2L), variance: (frames) }
-    // of a whole mono buffer; `init` is "bc" or "hmm".
+    // { frames, fps, params: Float32Array(frames x P), landmarks: (frames x 2L), variance: (frames) }
+    // of a whole mono buffer; `init` is "bc" or "hmm" (refined or "hmm": 25 fps).
     val synthesize(const val& pcm, double sampleRate, const std::string& init, int iterations) const {
         return rethrowAsJsError([&] {
             std::vector<float> samples;
@@ -176,6 +176,7 @@ public:
             const RowMat params = r.params, landmarks = r.landmarks;
             val out = val::object();
             out.set("frames", r.frames());
+            out.set("fps", r.fps);
             out.set("params", float32ArrayCopy(params.data(), size_t(params.size())));
             out.set("landmarks", float32ArrayCopy(landmarks.data(), size_t(landmarks.size())));
             out.set("variance", float32ArrayCopy(r.variance.data(), size_t(r.variance.size())));
@@ -252,9 +253,9 @@ class SynthStream {
 public:
     // The stream is made before the model is shared, so a constructor that
     // throws (a bad rate) leaves no reference behind to keep the model alive.
-    SynthStream(const Model& model, double sampleRate, int lookahead, int iterations)
+    SynthStream(const Model& model, double sampleRate)
         : stream_(rethrowAsJsError([&] {
-              return std::make_unique<mp::synth::StreamingSynthesizer>(*model.shared(), sampleRate, lookahead, iterations);
+              return std::make_unique<mp::synth::StreamingSynthesizer>(*model.shared(), sampleRate);
           })),
           model_(model.shared()),
           collect_([this](const mp::synth::StreamFrame& f) {
@@ -283,9 +284,9 @@ public:
         });
     }
 
-    int latencyFrames() const { return stream_->latencyFrames(); }
-    int lookahead() const { return stream_->lookahead(); }
+    double latencySeconds() const { return stream_->latencySeconds(); }
     int framesEmitted() const { return stream_->framesEmitted(); }
+    double warp() const { return stream_->warp(); }
 
 private:
     void startBatch() {
@@ -337,10 +338,10 @@ EMSCRIPTEN_BINDINGS(mouthpiece) {
         .function("appearance", &Model::appearance)
         .function("textureFromParams", &Model::textureFromParams);
     emscripten::class_<SynthStream>("SynthStream")
-        .constructor<const Model&, double, int, int>()
+        .constructor<const Model&, double>()
         .function("push", &SynthStream::push)
         .function("finish", &SynthStream::finish)
-        .property("latencyFrames", &SynthStream::latencyFrames)
-        .property("lookahead", &SynthStream::lookahead)
-        .property("framesEmitted", &SynthStream::framesEmitted);
+        .property("latencySeconds", &SynthStream::latencySeconds)
+        .property("framesEmitted", &SynthStream::framesEmitted)
+        .property("warp", &SynthStream::warp);
 }

@@ -257,10 +257,11 @@ test('a picked audio file and a GRID sample sentence drive the face, their sound
     inTime(r);
     assert.match(await page.locator('#latency').textContent(), /sound delayed \d+ ms to meet the face/);
 
-    const before = await page.evaluate(() => window.__frames.length);
+    const { before, fps } = await page.evaluate(() => ({ before: window.__frames.length, fps: document.getElementById('face').face.fps }));
     await page.locator('#samples button').first().click();
     await page.locator('#real').waitFor({ state: 'visible' });
-    await page.waitForFunction((n) => window.__frames.length >= n + 50, before, { timeout: 120000 });
+    // Two seconds of frames.
+    await page.waitForFunction((n) => window.__frames.length >= n, before + 2 * fps, { timeout: 120000 });
     const time = await page.evaluate(() => document.getElementById('video').currentTime);
     assert.ok(time > 0.5, `the sample video plays (at ${time} s)`);
     await page.screenshot({ path: artifact('demo-sample.png') });

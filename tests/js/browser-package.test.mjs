@@ -14,17 +14,17 @@ import { createSynthesizer } from '../../web/index.mjs';
 import { extractWav, gridS1, modelPath, readWav, repoRoot, tempDir } from './helpers.mjs';
 
 const TYPES = { '.mjs': 'text/javascript', '.wasm': 'application/wasm' };
-const RATE = 16000, LOOKAHEAD = 2, ITERATIONS = 3;
+const RATE = 16000;
 
 // Runs in the worklet: one stream over whatever reaches the input, frames posted as they come.
 const PROCESSOR = `
 import { createSynthesizer } from '/web/index.mjs';
 registerProcessor('mouthpiece-test', class extends AudioWorkletProcessor {
-  constructor({ processorOptions: { wasmModule, model, lookahead, iterations } }) {
+  constructor({ processorOptions: { wasmModule, model } }) {
     super();
     this.pending = [];
     createSynthesizer({ model, wasmModule }).then((synth) => {
-      this.stream = synth.stream({ lookahead, iterations });
+      this.stream = synth.stream();
       this.port.postMessage({ type: 'ready', latencyMs: this.stream.latencyMs });
     }, (e) => this.port.postMessage({ type: 'error', message: e.message }));
   }
@@ -78,7 +78,7 @@ before(async () => {
   // What the worklet gets: the audio in 128-sample quanta, the last one padded with silence.
   const padded = new Float32Array(Math.ceil(pcm.length / 128) * 128);
   padded.set(pcm);
-  const stream = synth.stream({ lookahead: LOOKAHEAD, iterations: ITERATIONS });
+  const stream = synth.stream();
   const streamed = [];
   for (let at = 0; at < padded.length; at += 128) streamed.push(...stream.push(padded.subarray(at, at + 128), RATE));
   node = { offline: { frames: offline.frames, landmarks: Array.from(offline.landmarks) },
@@ -120,14 +120,14 @@ test('in a module Worker the same', async () => {
 test('in an AudioWorklet the stream gives, quantum by quantum, what it gives in Node', async () => {
   const page = await browser.newPage();
   await page.goto(origin);
-  const got = await page.evaluate(async ([samples, rate, lookahead, iterations, expected]) => {
+  const got = await page.evaluate(async ([samples, rate, expected]) => {
     const [wasmModule, model] = await Promise.all([
       WebAssembly.compileStreaming(fetch('/web/dist/mouthpiece.wasm')),
       fetch('/model.mpm').then((r) => r.arrayBuffer()).then((b) => new Uint8Array(b)),
     ]);
     const context = new OfflineAudioContext({ numberOfChannels: 1, length: samples.length, sampleRate: rate });
     await context.audioWorklet.addModule('/processor.mjs');
-    const node = new AudioWorkletNode(context, 'mouthpiece-test', { processorOptions: { wasmModule, model, lookahead, iterations } });
+    const node = new AudioWorkletNode(context, 'mouthpiece-test', { processorOptions: { wasmModule, model } });
     const landmarks = [];
     let latencyMs;
     const done = new Promise((resolve, reject) => {
@@ -146,7 +146,7 @@ test('in an AudioWorklet the stream gives, quantum by quantum, what it gives in 
     await context.startRendering();
     await Promise.race([done, new Promise((_, reject) => setTimeout(() => reject(new Error(`${landmarks.length} of ${expected} frames after rendering`)), 20000))]);
     return { landmarks, latencyMs };
-  }, [Array.from(node.padded), RATE, LOOKAHEAD, ITERATIONS, node.streamed.length]);
+  }, [Array.from(node.padded), RATE, node.streamed.length]);
   assert.equal(got.latencyMs, node.latencyMs);
   assert.equal(got.landmarks.length, node.streamed.length);
   assert.deepEqual(got.landmarks, node.streamed);

@@ -13,7 +13,7 @@ import { runInNewContext } from 'node:vm';
 import { after, before, test } from 'node:test';
 
 import { hostileModels } from '../../tools/fuzz/hostile.mjs';
-import { createSynthesizer, MAX_ITERATIONS, MAX_LOOKAHEAD } from '../../web/index.mjs';
+import { createSynthesizer, MAX_ITERATIONS } from '../../web/index.mjs';
 import { core, modelPath, nativeBin, repoRoot, tempDir } from './helpers.mjs';
 
 const hostile = hostileModels(readFileSync(modelPath));
@@ -118,13 +118,10 @@ test('samples far outside [-1, 1] are refused with a message saying so', async (
 test('JS integer options are bounded', async () => {
   const synth = await createSynthesizer({ model: readFileSync(modelPath) });
   try {
-    for (const lookahead of [2 ** 31 - 1, MAX_LOOKAHEAD + 1, -1, 1.5])
-      assert.throws(() => synth.stream({ lookahead }), /lookahead must be a whole number in 0\.\.250/);
-    for (const iterations of [2 ** 31, MAX_ITERATIONS + 1])
+    for (const iterations of [2 ** 31, MAX_ITERATIONS + 1, -1, 1.5])
       assert.throws(() => synth.synthesize(tone(8000, 16000), 16000, { iterations }), /iterations must be a whole number in 0\.\.1000/);
-    const s = synth.stream({ lookahead: MAX_LOOKAHEAD });
-    assert.ok(s.latencyMs > 0 && s.latencyMs < 20000, `latencyMs ${s.latencyMs}`);
-    s.dispose();
+    // 0.1's stream options are refused, not silently ignored.
+    assert.throws(() => synth.stream({ lookahead: 2 }), /stream: takes no options/);
   } finally {
     synth.dispose();
   }

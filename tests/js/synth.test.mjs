@@ -1,6 +1,7 @@
 // The package's synthesis (WASM) against the native `mouthpiece synth` on
-// held-out GRID clips, offline (both initialisations) and streaming; streaming
-// against offline; and bad input: each a thrown Error, never a hang or a crash.
+// held-out GRID clips, offline (the encoder alone, refined A, B) and
+// streaming; streaming against offline; and bad input: each a thrown Error,
+// never a hang or a crash.
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -86,66 +87,51 @@ function streamAll(stream, { samples, sampleRate }, chunks = unevenChunks(sample
 }
 
 for (const { id, rate } of CLIPS) {
-  for (const init of ['bc', 'hmm']) {
-    test(`offline synthesis (${init}) of ${id} at ${rate} Hz equals the native CLI's`, () => {
-      const out = synth.synthesize(audio[id].samples, audio[id].sampleRate, { init });
-      assert.equal(out.fps, 25);
+  for (const [init, iterations, fps] of [['bc', 0, 100], ['bc', 10, 25], ['hmm', 0, 25]]) {
+    test(`offline synthesis (${init}, ${iterations} iterations) of ${id} at ${rate} Hz equals the native CLI's`, () => {
+      const out = synth.synthesize(audio[id].samples, audio[id].sampleRate, { init, iterations });
+      assert.equal(out.fps, fps);
       assert.equal(out.params.length, out.frames * synth.paramCount);
       assert.equal(out.landmarks.length, out.frames * 2 * synth.landmarkCount);
       assert.equal(out.variance.length, out.frames);
-      // A 3 s GRID sentence: 75 video frames.
-      assert.ok(Math.abs(out.frames - 75) <= 2, `${out.frames} frames`);
-      assertClose(out, nativeSynth(id, ['--init', init]), `${id} ${init}`);
+      // A 3 s GRID sentence: 75 video frames, 298 frames of 10 ms.
+      const expected = fps === 25 ? 75 : 298;
+      assert.ok(Math.abs(out.frames - expected) <= 2, `${out.frames} frames`);
+      assertClose(out, nativeSynth(id, ['--init', init, '--iterations', String(iterations)]), `${id} ${init} ${iterations}`);
     });
   }
-  test(`offline synthesis of ${id} refined by 5 iterations equals the native CLI's`, () => {
-    const out = synth.synthesize(audio[id].samples, audio[id].sampleRate, { iterations: 5 });
-    assertClose(out, nativeSynth(id, ['--iterations', '5']), `${id} 5 iterations`);
-  });
 }
 
-test('streaming synthesis in uneven chunks equals the native streaming CLI', () => {
+test('streaming synthesis in uneven chunks equals the native streaming CLI and offline synthesis', () => {
   const { id } = CLIPS[0];
-  for (const [lookahead, iterations] of [[0, 0], [2, 20]]) {
-    const stream = synth.stream({ lookahead, iterations });
-    const got = streamAll(stream, audio[id]);
-    stream.dispose();
-    assertClose(got, nativeSynth(id, ['--lookahead', String(lookahead), '--iterations', String(iterations)]),
-                `${id} lookahead ${lookahead}, ${iterations} iterations`);
-  }
-});
-
-test('a look-ahead covering the utterance gives exactly offline synthesis', () => {
-  const { id } = CLIPS[1];
-  const offline = synth.synthesize(audio[id].samples, audio[id].sampleRate, { iterations: 10 });
-  const stream = synth.stream({ lookahead: offline.frames + 5, iterations: 10 });
+  const stream = synth.stream();
   const got = streamAll(stream, audio[id]);
-  assert.deepEqual(got.params, offline.params);
-  assert.deepEqual(got.landmarks, offline.landmarks);
-  assert.deepEqual(got.variance, offline.variance);
+  stream.dispose();
+  assertClose(got, nativeSynth(id, ['--stream']), `${id} streamed`);
+  const offline = synth.synthesize(audio[id].samples, audio[id].sampleRate);
+  assert.equal(got.frames, offline.frames);
+  assert.ok(maxAbsDiff(got.landmarks, offline.landmarks) < LANDMARK_TOL, 'streamed landmarks = offline');
 });
 
-test('a stream emits each frame as soon as its look-ahead has arrived', () => {
+test('a stream emits each frame as soon as its future context has arrived', () => {
   const { samples, sampleRate } = audio[CLIPS[0].id];
-  const frameSamples = sampleRate / 25;
-  for (const lookahead of [0, 2]) {
-    const stream = synth.stream({ lookahead, iterations: 3 });
-    assert.equal(stream.latencyMs, (stream.latencyFrames + 1) * 40);
-    assert.ok(stream.latencyFrames >= lookahead);
-    let pushed = 0, emitted = 0;
-    for (let at = 0; at < samples.length; at += 128) {
-      const chunk = samples.subarray(at, at + 128);
-      emitted += stream.push(chunk, sampleRate).length;
-      pushed += chunk.length;
-      // Frame t needs the audio up to the end of frame t + latencyFrames, plus
-      // the resampler's few samples of look-ahead (under one 128-sample quantum).
-      const due = Math.floor((pushed - 128) / frameSamples) - stream.latencyFrames;
-      const possible = Math.floor(pushed / frameSamples) - stream.latencyFrames;
-      assert.ok(emitted >= due && emitted <= Math.max(0, possible),
-                `lookahead ${lookahead}: ${emitted} frames out after ${pushed} samples (due ${due}, possible ${possible})`);
-    }
-    stream.dispose();
+  const hopSamples = sampleRate / synth.fps;
+  const stream = synth.stream();
+  assert.ok(stream.latencyMs > 0 && stream.latencyMs <= 50, `latency ${stream.latencyMs} ms`);
+  const waitSamples = (stream.latencyMs / 1000) * sampleRate;
+  let pushed = 0, emitted = 0;
+  for (let at = 0; at < samples.length; at += 128) {
+    const chunk = samples.subarray(at, at + 128);
+    emitted += stream.push(chunk, sampleRate).length;
+    pushed += chunk.length;
+    // Frame n comes out once the audio up to n hops + the latency is in, less
+    // the resampler's few samples of look-ahead (under one 128-sample quantum).
+    const due = Math.floor((pushed - 128 - waitSamples) / hopSamples) + 1;
+    const possible = Math.floor((pushed - waitSamples) / hopSamples + 1e-9) + 1;
+    assert.ok(emitted >= due && emitted <= Math.max(0, possible),
+              `${emitted} frames out after ${pushed} samples (due ${due}, possible ${possible})`);
   }
+  stream.dispose();
 });
 
 test('bad model bytes are a clear Error', async () => {
@@ -196,8 +182,8 @@ test('bad PCM and sample rates are clear Errors, and the synthesiser still works
   assert.throws(() => withNan.flush(), /failed earlier/);
   withNan.dispose();
 
-  for (const bad of [{ lookahead: -1 }, { lookahead: 1.5 }, { iterations: NaN }])
-    assert.throws(() => synth.stream(bad), /must be a whole number in 0\.\.\d+, got/);
+  for (const iterations of [-1, 1.5, NaN, 1001])
+    assert.throws(() => synth.synthesize(samples, sampleRate, { iterations }), /must be a whole number in 0\.\.1000, got/);
 
   const flushed = synth.stream();
   flushed.push(samples, sampleRate);

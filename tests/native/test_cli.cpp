@@ -11,8 +11,6 @@
 #include "test_paths.hpp"
 
 using mp::cli::CommandLine;
-using mp::cli::kStreamIterations;
-using mp::cli::refinementIterations;
 
 namespace {
 
@@ -52,18 +50,22 @@ TEST(Cli, InfoTakesOneFile) {
 TEST(Cli, TrainFillsTheTrainingOptions) {
     const auto d = parse("train c.corpus --aam a.aam -o m.mpm");
     EXPECT_EQ(d->chosen(), "train");
-    const mp::gp::SgplvmConfig defaults;
-    EXPECT_EQ(d->train.training.sgplvm.latentDim, defaults.latentDim);
-    EXPECT_EQ(d->train.training.sgplvm.numInducing, defaults.numInducing);
+    const mp::train::TrainOptions defaults;
+    EXPECT_EQ(d->train.training.sgplvm.latentDim, defaults.sgplvm.latentDim);
+    EXPECT_EQ(d->train.training.sgplvm.numInducing, defaults.sgplvm.numInducing);
+    EXPECT_EQ(d->train.training.channels, defaults.channels);
+    EXPECT_EQ(d->train.training.future, defaults.future);
     EXPECT_TRUE(d->train.training.sgplvm.dynamics);
+    EXPECT_FALSE(d->train.training.vtln);
     EXPECT_EQ(d->train.approx, "fitc");
     EXPECT_EQ(d->train.first, 0);
 
     const auto c = parse(
         "train c.corpus --aam a.aam --output=m.mpm --clips list.txt --first 5 --latent 4 --approx dtc --inducing 50 "
-        "--dyn-inducing 20 --hidden 10 --past 2 --future 0 --iterations 7 --hmm-states 30 --seed 9 "
-        "--no-dynamics");
-    const mp::gp::SgplvmConfig& g = c->train.training.sgplvm;
+        "--dyn-inducing 20 --channels 32 --blocks 3 --future 0 --epochs 4 --dropout 0.2 --vtln --iterations 7 "
+        "--hmm-states 30 --seed 9 --threads 1 --voices-dir tts --voices v.txt --voice-fraction 0.25 --no-dynamics");
+    const mp::train::TrainOptions& t = c->train.training;
+    const mp::gp::SgplvmConfig& g = t.sgplvm;
     EXPECT_EQ(c->train.corpus, "c.corpus");
     EXPECT_EQ(c->train.aam, "a.aam");
     EXPECT_EQ(c->train.output, "m.mpm");
@@ -73,12 +75,19 @@ TEST(Cli, TrainFillsTheTrainingOptions) {
     EXPECT_EQ(c->train.approx, "dtc");
     EXPECT_EQ(g.numInducing, 50);
     EXPECT_EQ(g.dynamicsInducing, 20);
-    EXPECT_EQ(g.mlpHidden, 10);
-    EXPECT_EQ(g.past, 2);
-    EXPECT_EQ(g.future, 0);
+    EXPECT_EQ(t.channels, 32);
+    EXPECT_EQ(t.blocks, 3);
+    EXPECT_EQ(t.future, 0);
+    EXPECT_EQ(t.epochs, 4);
+    EXPECT_DOUBLE_EQ(t.dropout, 0.2);
+    EXPECT_TRUE(t.vtln);
     EXPECT_EQ(g.maxIterations, 7);
-    EXPECT_EQ(c->train.training.hmmStates, 30);
-    EXPECT_EQ(g.seed, 9u);
+    EXPECT_EQ(t.hmmStates, 30);
+    EXPECT_EQ(t.seed, 9u);
+    EXPECT_EQ(t.threads, 1);
+    EXPECT_EQ(c->train.voicesDir, "tts");
+    EXPECT_EQ(c->train.voicesFile, "v.txt");
+    EXPECT_DOUBLE_EQ(t.voiceFraction, 0.25);
     EXPECT_FALSE(g.dynamics);
 
     expectRefused("train c.corpus -o m.mpm", "--aam is required");
@@ -86,37 +95,33 @@ TEST(Cli, TrainFillsTheTrainingOptions) {
     expectRefused("train --aam a.aam -o m.mpm", "CORPUS is required");
     expectRefused("train c.corpus --aam a.aam -o m.mpm --latent 0", "--latent: must be >= 1, got 0");
     expectRefused("train c.corpus --aam a.aam -o m.mpm --latent two", "--latent: expects a number, got 'two'");
-    expectRefused("train c.corpus --aam a.aam -o m.mpm --past -1", "--past: must be >= 0");
+    expectRefused("train c.corpus --aam a.aam -o m.mpm --future 9", "--future");
+    expectRefused("train c.corpus --aam a.aam -o m.mpm --voices v.txt", "--voices-dir");
     expectRefused("train c.corpus --aam a.aam -o m.mpm --approx svgp", "--approx");
     expectRefused("train c.corpus --aam a.aam -o m.mpm --inducng 3", "--inducng");
 }
 
-TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheBackConstraint) {
+TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheEncoder) {
     const auto d = parse("synth m.mpm in.wav --params p.csv");
     EXPECT_EQ(d->synth.model, "m.mpm");
     EXPECT_EQ(d->synth.input, "in.wav");
     EXPECT_EQ(d->synth.paramsCsv, "p.csv");
     EXPECT_EQ(d->synth.init, "bc");
-    EXPECT_FALSE(d->synth.lookahead);
-    EXPECT_FALSE(d->synth.iterations);
-    EXPECT_EQ(refinementIterations(d->synth), 0);  // offline: the back-constraint alone
+    EXPECT_FALSE(d->synth.stream);
+    EXPECT_EQ(d->synth.iterations, 0);
 
     const auto c = parse(
-        "synth m.mpm in.mpg -o out.mp4 --side-by-side in.mpg --landmarks lm.csv --init hmm --iterations 5");
+        "synth m.mpm in.mpg -o out.mp4 --side-by-side in.mpg --landmarks lm.csv --init hmm --iterations 20");
     EXPECT_EQ(c->synth.video, "out.mp4");
     EXPECT_EQ(c->synth.render.sideBySidePath, "in.mpg");
     EXPECT_EQ(c->synth.landmarksCsv, "lm.csv");
     EXPECT_EQ(c->synth.init, "hmm");
-    EXPECT_EQ(refinementIterations(c->synth), 5);
-    const auto s = parse("synth m.mpm in.wav --params p.csv --lookahead 2");
-    EXPECT_EQ(*s->synth.lookahead, 2);
-    EXPECT_EQ(refinementIterations(s->synth), kStreamIterations);
+    EXPECT_EQ(c->synth.iterations, 20);
+    EXPECT_TRUE(parse("synth m.mpm in.wav --params p.csv --stream")->synth.stream);
 
     expectRefused("synth m.mpm in.wav", "nothing to write");
     expectRefused("synth m.mpm in.wav --params p.csv --init viterbi", "--init");
-    expectRefused("synth m.mpm in.wav --params p.csv --init hmm --lookahead 1", "initialises from the back-constraint");
-    expectRefused("synth m.mpm in.wav --params p.csv --lookahead -1", "--lookahead: must be in 0..250");
-    expectRefused("synth m.mpm in.wav --params p.csv --lookahead 2147483647", "--lookahead: must be in 0..250");
+    expectRefused("synth m.mpm in.wav --params p.csv --init hmm --stream", "excludes");
     expectRefused("synth m.mpm in.wav --params p.csv --iterations -2", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --iterations 2147483648", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --side-by-side v.mpg", "--output");
@@ -305,7 +310,7 @@ TEST(Cli, HelpDescribesEveryOptionWithItsRuleAndDefault) {
     check(commandLine.app());
     const std::string train = commandLine.app().get_subcommand("train")->help();
     EXPECT_NE(train.find("--latent Q"), std::string::npos) << train;
-    EXPECT_NE(train.find("latent dimension (>= 1; default 8)"), std::string::npos) << train;
+    EXPECT_NE(train.find("latent dimension (the encoder's bottleneck) (>= 1; default 8)"), std::string::npos) << train;
     EXPECT_NE(train.find("-o,--output MODEL.mpm (required)"), std::string::npos) << train;
     EXPECT_NE(train.find("GP approximation (exact|dtc|fitc; default fitc)"), std::string::npos) << train;
     const std::string eval = commandLine.app().get_subcommand("eval")->help();

@@ -32,7 +32,7 @@ made.setAttribute('microphone', '');
 made.face?.stop();
 
 // TalkingFace on a canvas of the page's own.
-const face: TalkingFaceType = new TalkingFace(document.createElement('canvas'), { model: '/models/grid-s1.mpm', lookahead: 0 });
+const face: TalkingFaceType = new TalkingFace(document.createElement('canvas'), { model: '/models/grid-s1.mpm' });
 face.addEventListener('sourcechange', (e) => { const kind: string | null = e.detail.kind; void kind; });
 face.addEventListener('error', (e) => {
   if (e.error instanceof FaceError && e.error.kind === 'microphone') console.warn(e.message);
