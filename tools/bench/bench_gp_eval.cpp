@@ -50,21 +50,19 @@ int main(int argc, char** argv) {
         audio.push_back(y);
         visual.push_back(z);
     }
-    SgplvmConfig cfg;  // defaults: q = 8, RBF-ARD + bias, MLP 30 hidden on 3 past + 1 future frames
+    SgplvmConfig cfg;  // defaults: q = 8, RBF-ARD + bias
     cfg.approx = approx;
     cfg.numInducing = M;
     cfg.dynamicsInducing = Md;
-    cfg.mlpInitIterations = 2;
     cfg.maxIterations = 0;
     const double t0 = now();
     const SgplvmModel m = trainSgplvm(audio, visual, cfg);
-    std::printf("setup (data, PCA, 2 MLP-fit iterations): %.2f s\n", now() - t0);
+    std::printf("setup (data, PCA): %.2f s\n", now() - t0);
     const SgplvmObjective obj(m.data, cfg, m.params);
     const Vec theta = obj.pack(m.params);
     Vec g(theta.size());
-    std::printf("N=%d Dy=%d Dz=%d q=%d M=%d Mdyn=%d approx=%s params=%d (MLP input %d x %d hidden)\n", N, Dy, Dz,
-                cfg.latentDim, M, Md, approxName(approx), obj.numParams(), static_cast<int>(m.data.U.cols()),
-                cfg.mlpHidden);
+    std::printf("N=%d Dy=%d Dz=%d q=%d M=%d Mdyn=%d approx=%s params=%d\n", N, Dy, Dz, cfg.latentDim, M, Md,
+                approxName(approx), obj.numParams());
     const Timing full = timeIt(evals, [&] { obj(theta, g); });
     std::printf("objective+gradient: %.3f s CPU, %.3f s wall per evaluation (mean of %d)\n", full.cpu, full.wall,
                 evals);
@@ -83,22 +81,13 @@ int main(int argc, char** argv) {
     const Timing tD = timeIt(evals, [&] {
         dynamicsLogPrior(p.dyn.kernel, p.dyn.logBeta, X, m.data.transitions, approx, p.dyn.inducing, &dX, &ga);
     });
-    Vec dW = Vec::Zero(p.mlp.numParams());
-    const Timing tW = timeIt(evals, [&] {
-        p.mlp.forward(m.data.U);
-        p.mlp.backward(m.data.U, dX, dW);
-    });
-    std::printf("  CPU s: audio GP %.3f, visual GP %.3f, dynamics GP %.3f, MLP forward+backward %.3f\n", tA.cpu, tZ.cpu,
-                tD.cpu, tW.cpu);
+    std::printf("  CPU s: audio GP %.3f, visual GP %.3f, dynamics GP %.3f\n", tA.cpu, tZ.cpu, tD.cpu);
 
     // Synthesis side: a 10-frame window.
     const SgplvmInference inf = SgplvmInference::fromModel(m, 300);
     const int T = 10, reps = 2000;
     const Mat Yw = m.data.Y.topRows(T).rowwise() + m.data.audioMean;
-    const Mat Uw = m.data.U.topRows(T);
-    Mat Xw(T, cfg.latentDim), Zw(T, Dz), Gw(T, cfg.latentDim);
-    const Timing enc = timeIt(reps, [&] { inf.encode(Uw.row(0), Xw.row(0)); });
-    for (int t = 0; t < T; ++t) inf.encode(Uw.row(t), Xw.row(t));
+    Mat Xw = m.X.topRows(T), Zw(T, Dz), Gw(T, cfg.latentDim);
     const Timing mean = timeIt(reps, [&] { inf.predictVisual(Xw.row(0), Zw.row(0)); });
     const Timing var = timeIt(reps, [&] { inf.predictVisual(Xw.row(0), Zw.row(0), true); });
     const Timing obj10 = timeIt(reps / 10, [&] { inf.testLogDensity(Xw, Yw, nullptr, &Gw); });
@@ -107,8 +96,8 @@ int main(int argc, char** argv) {
         Mat X = Xw;
         refiner.refine(Yw, X, 5);
     });
-    std::printf("synthesis (CPU us): encode %.1f, visual mean %.1f, mean+variance %.1f, test objective+gradient "
+    std::printf("synthesis (CPU us): visual mean %.1f, mean+variance %.1f, test objective+gradient "
                 "over %d frames %.1f, refine %d frames x 5 SCG iterations %.1f\n",
-                1e6 * enc.cpu, 1e6 * mean.cpu, 1e6 * var.cpu, T, 1e6 * obj10.cpu, T, 1e6 * ref.cpu);
+                1e6 * mean.cpu, 1e6 * var.cpu, T, 1e6 * obj10.cpu, T, 1e6 * ref.cpu);
     return 0;
 }

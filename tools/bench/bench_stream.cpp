@@ -1,75 +1,36 @@
-// Streaming synthesis on held-out clips: per-frame cost and accuracy as a
-// function of the look-ahead, against offline synthesis A and B, the
-// mean-face predictor and ridge regressions trained on the model's own
-// training clips (its info/training_clips), one with the eval protocol's
-// window (3 past, 3 future frames) and one with the back-constraint's
-// (3 past, 1 future), and a "mouth oracle" regression from the tracked mouth
-// itself, which bounds what knowing the mouth alone can explain of the face.
-// Truth: the corpus's AAM parameters and dlib landmarks.
+// A model file on held-out clips, as a user would meet it: its live
+// (streaming) synthesis and offline variants scored against the speakers'
+// own tracked faces, with per-frame cost and the articulation (predicted to true
+// mouth-opening spread); optionally beside the comparison's baselines
+// trained on the model's own training clips (its info/training_clips).
 //
-// usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]
-//   CLIP_LIST defaults to models/splits/test.txt ("all": every clip of CORPUS,
-//   e.g. the strangers of grid-multi), ITERATIONS to 20.
+// usage: bench_stream MODEL CORPUS [CLIP_LIST|all] [--baselines] [--voice DIR]... [--strangers CORPUS]
+//   CLIP_LIST defaults to models/splits/test.txt ("all": every clip of
+//   CORPUS). Each --voice DIR also scores a text-to-speech voice saying those
+//   clips' sentences in the speaker's timing (DIR/ID.wav, tools/tts_voices.py)
+//   against the speaker's real mouth; --strangers scores every clip of another
+//   corpus (other speakers, projected onto the same AAM) against their own
+//   tracked mouths. The baselines are trained once and scored on every set.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "common/text.hpp"
-#include "eval/baselines.hpp"
 #include "eval/metrics.hpp"
+#include "experiment/model_method.hpp"
 #include "experiment/protocol.hpp"
 #include "io/corpus.hpp"
 #include "media/audio_file.hpp"
 #include "synth/synthesizer.hpp"
-#include "synth/train.hpp"
+#include "train/training_clips.hpp"
 
 using namespace mp;
 
 namespace {
-
-struct Clip {
-    const io::CorpusClip* truth;
-    media::AudioData audio;
-    eval::EvalSequence seq;  // normalised MFCC; tracked landmarks aligned to the AAM's reference pose
-};
-
-struct Score {
-    std::vector<Eigen::MatrixXd> params, truthParams, landmarks, truthLandmarks;
-    double seconds = 0;
-    long frames = 0;
-
-    // Frames with a usable face, up to the shorter of the two tracks.
-    void add(const Clip& clip, const Eigen::MatrixXf& p, const Eigen::MatrixXf& lm) {
-        const io::CorpusClip& c = *clip.truth;
-        std::vector<int> rows;
-        for (Eigen::Index t = 0; t < std::min<Eigen::Index>(p.rows(), c.frames()); ++t)
-            if (c.usable[t]) rows.push_back(int(t));
-        auto take = [&](const auto& m) {
-            Eigen::MatrixXd out(rows.size(), m.cols());
-            for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]).template cast<double>();
-            return out;
-        };
-        params.push_back(take(p));
-        truthParams.push_back(take(c.aam));
-        landmarks.push_back(take(lm));
-        truthLandmarks.push_back(take(clip.seq.landmarks));
-    }
-    double mouthCorr() const {
-        double sum = 0;
-        for (size_t i = 0; i < landmarks.size(); ++i)
-            sum += eval::pearson(eval::mouthOpening(landmarks[i]), eval::mouthOpening(truthLandmarks[i]));
-        return sum / landmarks.size();
-    }
-    double lmd() const {
-        double sum = 0;
-        for (size_t i = 0; i < landmarks.size(); ++i) sum += eval::mouthLandmarkDistance(landmarks[i], truthLandmarks[i]);
-        return sum / landmarks.size();
-    }
-};
 
 std::vector<std::string> readIds(const std::string& path) {
     std::ifstream in(path);
@@ -80,161 +41,215 @@ std::vector<std::string> readIds(const std::string& path) {
     return ids;
 }
 
-// Landmarks at the AAM's reference pose, a row per row of parameters.
-Eigen::MatrixXf landmarksOf(const synth::Model& model, const Eigen::MatrixXf& params) {
-    Eigen::MatrixXf lm(params.rows(), 2 * model.landmarkCount());
-    for (Eigen::Index t = 0; t < params.rows(); ++t)
-        lm.row(t) = model.aam.shapeFromParams(params.row(t).transpose()).transpose();
-    return lm;
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Scores of one method's predictions (a row per video frame) over the clips.
+struct Row {
+    std::string name;
+    double rms = 0, lmd = 0, corr = 0, spread = 0, usPerFrame = 0;
+};
+
+// Standard deviation of x.
+double sd(const Eigen::VectorXd& x) { return std::sqrt((x.array() - x.mean()).square().mean()); }
+
+Row score(const std::string& name, const std::vector<eval::EvalSequence>& seqs,
+          const std::vector<Eigen::MatrixXd>& predicted, const aam::AamModel& aam) {
+    Row row{name};
+    std::vector<Eigen::MatrixXd> p, t;
+    std::vector<double> corr, spread;
+    double lmdSum = 0, lmdFrames = 0;
+    for (size_t i = 0; i < seqs.size(); ++i) {
+        const auto& s = seqs[i];
+        std::vector<Eigen::Index> rows;
+        for (Eigen::Index k = 0; k < s.visual.rows(); ++k)
+            if (s.usable[size_t(k)]) rows.push_back(k);
+        if (rows.size() < 3) continue;
+        Eigen::MatrixXd lm(s.visual.rows(), 136);
+        for (Eigen::Index k = 0; k < lm.rows(); ++k)
+            lm.row(k) = aam.shapeFromParams(predicted[i].row(k).transpose().cast<float>()).cast<double>().transpose();
+        p.push_back(predicted[i](rows, Eigen::all));
+        t.push_back(s.visual(rows, Eigen::all));
+        const Eigen::MatrixXd predLm = lm(rows, Eigen::all), trueLm = s.landmarks(rows, Eigen::all);
+        lmdSum += eval::mouthLandmarkDistance(predLm, trueLm) * double(rows.size());
+        lmdFrames += double(rows.size());
+        const Eigen::VectorXd po = eval::mouthOpening(predLm), to = eval::mouthOpening(trueLm);
+        corr.push_back(eval::pearson(po, to));
+        spread.push_back(sd(po) / sd(to));
+    }
+    auto mean = [](const std::vector<double>& v) {
+        double sum = 0;
+        int n = 0;
+        for (double x : v)
+            if (std::isfinite(x)) sum += x, ++n;
+        return n ? sum / n : std::nan("");
+    };
+    row.rms = eval::rmsError(p, t);
+    row.lmd = lmdSum / lmdFrames;
+    row.corr = mean(corr);
+    row.spread = mean(spread);
+    return row;
 }
 
-double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+// The live synthesiser fed in 10 ms chunks; the frame nearest each video frame's centre.
+Eigen::MatrixXd streamed(const synth::Model& model, const train::AudioTrack& audio, Eigen::Index videoFrames,
+                         double& seconds, long& frames) {
+    synth::StreamingSynthesizer stream(model, audio.sampleRate);
+    std::vector<float> p;
+    auto collect = [&](const synth::StreamFrame& f) { p.insert(p.end(), f.params, f.params + model.paramCount()); };
+    const size_t chunk = size_t(audio.sampleRate / 100);
+    const double t0 = now();
+    for (size_t i = 0; i < audio.samples.size(); i += chunk)
+        stream.push(audio.samples.data() + i, std::min(chunk, audio.samples.size() - i), collect);
+    stream.finish(collect);
+    seconds += now() - t0;
+    const Eigen::Index T = Eigen::Index(p.size()) / model.paramCount();
+    frames += T;
+    using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::MatrixXf all = Eigen::Map<RowMat>(p.data(), T, model.paramCount());
+    const synth::FrameRates rates = model.frameRates();
+    Eigen::MatrixXd out(videoFrames, all.cols());
+    for (Eigen::Index t = 0; t < videoFrames; ++t)
+        out.row(t) = all.row(std::min<Eigen::Index>(rates.encoderFrame(t), T - 1)).cast<double>();
+    return out;
+}
+
+// One set of clips to score: the speaker's own audio, a TTS voice saying the
+// same sentences, or other speakers.
+struct EvalSet {
+    std::string label;
+    std::vector<train::TrainingClip> clips;
+    std::vector<eval::EvalSequence> seqs;
+};
+
+EvalSet evalSet(std::string label, std::vector<train::TrainingClip> clips, const synth::Model& model) {
+    EvalSet set{std::move(label), std::move(clips), {}};
+    for (const auto& c : set.clips) set.seqs.push_back(experiment::evalSequenceOf(c, model.front, model.aam));
+    return set;
+}
+
+// The model's own rows: the stream, the encoder offline, the paper's A and B.
+std::vector<Row> modelRows(const synth::Model& model, const EvalSet& set) {
+    std::vector<Row> rows;
+    {
+        std::vector<Eigen::MatrixXd> predicted;
+        double seconds = 0;
+        long frames = 0;
+        for (size_t i = 0; i < set.clips.size(); ++i)
+            predicted.push_back(streamed(model, set.clips[i].audio.front(), set.seqs[i].visual.rows(), seconds, frames));
+        Row r = score("stream", set.seqs, predicted, model.aam);
+        r.usPerFrame = 1e6 * seconds / double(frames);
+        rows.push_back(r);
+    }
+    experiment::ModelMethod offline(model);
+    for (const auto& [name, init, iterations] :
+         {std::tuple{"offline-bc", synth::LatentInit::BackConstraint, 0},
+          std::tuple{"offline-A-20", synth::LatentInit::BackConstraint, 20},
+          std::tuple{"offline-B-20", synth::LatentInit::Hmm, 20}}) {
+        offline.setVariant(name, init, iterations);
+        std::vector<Eigen::MatrixXd> predicted;
+        const double t0 = now();
+        long frames = 0;
+        for (const auto& s : set.seqs) {
+            predicted.push_back(offline.predict(s.audio));
+            frames += s.audio.rows();
+        }
+        Row r = score(name, set.seqs, predicted, model.aam);
+        r.usPerFrame = 1e6 * (now() - t0) / double(frames);
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+void printRows(const EvalSet& set, const std::vector<Row>& rows) {
+    std::printf("\n%s: %zu clips; mouth opening over usable frames, spread = predicted / true SD (mean over clips)\n",
+                set.label.c_str(), set.clips.size());
+    std::printf("%-16s %10s %8s %11s %8s %13s\n", "method", "rms_aam", "lmd_px", "mouth_corr", "spread",
+                "us_per_frame");
+    for (const auto& r : rows)
+        std::printf("%-16s %10.4g %8.3f %11.3f %8.3f %13.1f\n", r.name.c_str(), r.rms, r.lmd, r.corr, r.spread,
+                    r.usPerFrame);
+    std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: bench_stream MODEL CORPUS [CLIP_LIST] [ITERATIONS]\n");
+        std::fprintf(stderr,
+                     "usage: bench_stream MODEL CORPUS [CLIP_LIST|all] [--baselines] [--voice DIR]... "
+                     "[--strangers CORPUS]\n");
         return 2;
     }
     try {
         const synth::Model model = synth::Model::load(argv[1]);
         const io::Corpus corpus = io::loadCorpus(argv[2]);
-        const std::string list = argc > 3 ? argv[3] : "models/splits/test.txt";
+        std::string list = "models/splits/test.txt", strangers;
+        std::vector<std::string> voiceDirs;
+        bool withBaselines = false;
+        for (int i = 3; i < argc; ++i) {
+            const std::string a = argv[i];
+            if (a == "--baselines")
+                withBaselines = true;
+            else if (a == "--voice" && i + 1 < argc)
+                voiceDirs.push_back(argv[++i]);
+            else if (a == "--strangers" && i + 1 < argc)
+                strangers = argv[++i];
+            else
+                list = a;
+        }
         std::vector<std::string> ids;
         if (list == "all")
             for (const auto& c : corpus.clips) ids.push_back(c.id);
         else
             ids = readIds(list);
-        const int iterations = argc > 4 ? std::atoi(argv[4]) : 20;
-        std::vector<Clip> clips;
-        for (const auto& id : ids) {
-            const io::CorpusClip* c = corpus.find(id);
-            if (!c || c->aam.rows() != c->frames()) continue;
-            clips.push_back({c, media::readAudio(c->source), experiment::evalSequenceOf(*c, model.cmvn, model.aam)});
-        }
-        if (clips.empty()) throw std::runtime_error("none of the listed clips has AAM parameters in the corpus");
-
-        // Mean face: the training mean of the parameters (the visual GP's offset).
-        Score mean;
-        const Eigen::RowVectorXf meanParams = model.sgplvm.visualGp().offset.cast<float>();
-        for (const auto& c : clips) {
-            const Eigen::MatrixXf p = meanParams.replicate(c.truth->frames(), 1);
-            mean.add(c, p, landmarksOf(model, p));
-        }
-        const double meanRms = eval::rmsError(mean.params, mean.truthParams);
-
-        std::printf("%zu held-out clips, %d refinement iterations; RMS relative to the mean face (%.4g)\n",
-                    clips.size(), iterations, meanRms);
-        std::printf("%-16s %10s %10s %10s %12s %14s\n", "method", "rms_aam", "rel_rms", "lmd_px", "mouth_corr",
-                    "us_per_frame");
-        auto print = [&](const char* name, const Score& s) {
-            const double rms = eval::rmsError(s.params, s.truthParams);
-            std::printf("%-16s %10.4g %10.3f %10.3f %12.3f %14.1f\n", name, rms, rms / meanRms, s.lmd(), s.mouthCorr(),
-                        s.frames ? 1e6 * s.seconds / s.frames : 0.0);
-        };
-        print("mean-face", mean);
-
-        for (auto init : {synth::LatentInit::BackConstraint, synth::LatentInit::Hmm}) {
-            Score s;
-            synth::SynthOptions opt;
-            opt.init = init;
-            opt.refineIterations = iterations;
-            for (const auto& c : clips) {
-                const double t0 = now();
-                const auto r = synth::synthesize(model, c.audio.samples.data(), c.audio.samples.size(),
-                                                 c.audio.sampleRate, opt);
-                s.seconds += now() - t0;
-                s.frames += r.frames();
-                s.add(c, r.params, r.landmarks);
+        const std::vector<train::TrainingClip> own = train::loadTrainingClips(corpus, ids, {});
+        std::vector<EvalSet> sets;
+        sets.push_back(evalSet(argv[2], own, model));
+        for (const auto& dir : voiceDirs) {  // the voice's recording in place of the speaker's own
+            std::vector<train::TrainingClip> clips = own;
+            for (auto& c : clips) {
+                media::AudioData a = media::readAudio(dir + "/" + c.id + ".wav");
+                c.audio.front() = {std::move(a.samples), a.sampleRate};
             }
-            print(init == synth::LatentInit::BackConstraint ? "offline-A" : "offline-B", s);
+            sets.push_back(evalSet(argv[2] + std::string(" spoken by ") + dir, std::move(clips), model));
+        }
+        if (!strangers.empty()) {
+            const io::Corpus other = io::loadCorpus(strangers);
+            std::vector<std::string> all;
+            for (const auto& c : other.clips) all.push_back(c.id);
+            sets.push_back(evalSet(strangers, train::loadTrainingClips(other, all, {}), model));
+        }
+        std::vector<std::vector<Row>> rows;
+        for (const auto& set : sets) {
+            rows.push_back(modelRows(model, set));
+            printRows(set, rows.back());
         }
 
-        const auto trained = model.info.find("training_clips");
-        const auto trainIds = trained == model.info.end() ? std::vector<std::string>{}
-                                                          : splitTrimmed(trained->second, ',');
-        const bool trainingClipsHere =
-            !trainIds.empty() && std::all_of(trainIds.begin(), trainIds.end(), [&](const auto& id) {
-                const io::CorpusClip* c = corpus.find(id);
-                return c && c->aam.rows() == c->frames();
-            });
-        if (!trainingClipsHere) {
-            std::printf("(no ridge or oracle reference: the model's training clips are not in this corpus)\n");
-        } else {
-            auto scoreRidge = [&](const char* name, eval::RidgeRegression::Options options,
-                                  const std::vector<Eigen::MatrixXd>& inputs, const std::vector<Eigen::MatrixXd>& visual,
-                                  const std::function<Eigen::MatrixXd(const Clip&)>& inputOf) {
-                eval::RidgeRegression ridge(options);
-                ridge.train(inputs, visual);
-                Score s;
-                for (const auto& c : clips) {
-                    const Eigen::MatrixXf p = ridge.predict(inputOf(c)).cast<float>();
-                    s.add(c, p, landmarksOf(model, p));
-                }
-                print(name, s);
-            };
-            const auto seqs =
-                synth::trainingSequences(corpus, trainIds, model.cmvn, synth::TrainOptions{}.minSegment);
+        if (withBaselines) {
+            const auto trained = model.info.find("training_clips");
+            if (trained == model.info.end()) throw std::runtime_error("the model names no training clips");
+            std::fprintf(stderr, "training the baselines on the model's %zu training clips...\n",
+                         splitTrimmed(trained->second, ',').size());
+            const auto trainClips = train::loadTrainingClips(corpus, splitTrimmed(trained->second, ','), {});
             std::vector<Eigen::MatrixXd> audio, visual;
-            for (size_t i = 0; i < seqs.audio.size(); ++i)
-                audio.push_back(seqs.audio[i].cast<double>()), visual.push_back(seqs.visual[i].cast<double>());
-            for (const auto& [name, future] : {std::pair{"ridge-3+3", 3}, std::pair{"ridge-3+1", 1}}) {
-                eval::RidgeRegression::Options ro;
-                ro.after = future;
-                scoreRidge(name, ro, audio, visual, [](const Clip& c) { return c.seq.audio; });
+            for (const auto& c : trainClips) {
+                const auto s = experiment::evalSequenceOf(c, model.front, model.aam);
+                audio.push_back(s.audio);
+                visual.push_back(s.visual);
             }
-
-            // Mouth oracle: the same regression from the frame's own tracked mouth
-            // (aligned points 48-67) instead of audio; what a predictor that knew
-            // the mouth exactly, and nothing else of the face, would reach.
-            auto mouthOf = [](const eval::EvalSequence& seq) {
-                using namespace eval::landmarks68;
-                Eigen::MatrixXd m = seq.landmarks.middleCols(2 * kMouthFirst, 2 * kMouthPoints);
-                for (Eigen::Index t = 0; t < m.rows(); ++t)
-                    if (!seq.usable[size_t(t)]) m.row(t).setZero();
-                return m;
-            };
-            std::vector<Eigen::MatrixXd> mouths, mouthVisual;
-            for (const auto& id : trainIds) {
-                const auto seq = experiment::evalSequenceOf(*corpus.find(id), model.cmvn, model.aam);
-                std::vector<Eigen::Index> rows;
-                for (Eigen::Index t = 0; t < seq.visual.rows(); ++t)
-                    if (seq.usable[size_t(t)]) rows.push_back(t);
-                mouths.push_back(mouthOf(seq)(rows, Eigen::all));
-                mouthVisual.push_back(seq.visual(rows, Eigen::all));
-            }
-            eval::RidgeRegression::Options oracle;
-            oracle.before = oracle.after = 0;
-            scoreRidge("mouth-oracle", oracle, mouths, mouthVisual, [&](const Clip& c) { return mouthOf(c.seq); });
-        }
-
-        for (int k : {0, 1, 2, 4, 8}) {
-            Score s;
-            for (const auto& c : clips) {
-                synth::StreamingSynthesizer stream(model, c.audio.sampleRate, k, iterations);
-                std::vector<float> p, lm;
-                auto collect = [&](const synth::StreamFrame& f) {
-                    p.insert(p.end(), f.params, f.params + model.paramCount());
-                    lm.insert(lm.end(), f.landmarks, f.landmarks + 2 * model.landmarkCount());
-                };
-                // 10 ms chunks, as an AudioWorklet delivers them (128 samples at 12.8 kHz ~ 10 ms).
-                const size_t chunk = size_t(c.audio.sampleRate / 100);
+            auto methods = experiment::comparisonBaselines(1, model.frameRates(), 10);
+            for (const char* name : {"mean", "energy", "ridge", "knn", "voice-puppetry", "mlp", "tcn"}) {
+                eval::AudioToVisual& m = *methods.at(name);
                 const double t0 = now();
-                for (size_t i = 0; i < c.audio.samples.size(); i += chunk)
-                    stream.push(c.audio.samples.data() + i, std::min(chunk, c.audio.samples.size() - i), collect);
-                stream.finish(collect);
-                s.seconds += now() - t0;
-                const Eigen::Index T = Eigen::Index(p.size() / model.paramCount());
-                s.frames += T;
-                using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-                s.add(c, Eigen::Map<RowMat>(p.data(), T, model.paramCount()),
-                      Eigen::Map<RowMat>(lm.data(), T, 2 * model.landmarkCount()));
+                m.train(audio, visual);
+                std::fprintf(stderr, "  %s trained in %.0f s\n", name, now() - t0);
+                for (size_t k = 0; k < sets.size(); ++k) {
+                    std::vector<Eigen::MatrixXd> predicted;
+                    for (const auto& s : sets[k].seqs) predicted.push_back(m.predict(s.audio));
+                    rows[k].push_back(score(name, sets[k].seqs, predicted, model.aam));
+                }
             }
-            const std::string name = "stream-K" + std::to_string(k);
-            print(name.c_str(), s);
+            for (size_t k = 0; k < sets.size(); ++k) printRows(sets[k], rows[k]);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_stream: %s\n", e.what());

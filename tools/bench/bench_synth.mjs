@@ -1,16 +1,15 @@
 #!/usr/bin/env node
 // Live synthesis cost in the browser build and natively. Prints:
 //  - through the package API (WASM): per-frame cost of stream.push in
-//    128-sample chunks (the AudioWorklet quantum) for each refinement
-//    iteration count, and of offline synthesis; model load time; the WASM
-//    heap after loading;
-//  - the per-frame split into MFCC, latent step (back-constraint + refinement),
-//    GP mean and AAM shape from bench_synth_stages, natively and as WASM
-//    under Node (if built; see tools/bench/wasm/CMakeLists.txt);
+//    128-sample chunks (the AudioWorklet quantum), and of offline synthesis
+//    (the encoder alone, and refined A); model load time; the WASM heap after
+//    loading;
+//  - the per-frame split into front end, encoder, GP mean and AAM shape from
+//    bench_synth_stages, natively and as WASM under Node (if built; see
+//    tools/bench/wasm/CMakeLists.txt);
 //  - what a page downloads: the JS modules, the .wasm and the model, raw and gzipped.
 // Input: held-out GRID s1 clips (models/splits/test.txt), decoded by ffmpeg at 44.1 kHz.
-// Usage: node tools/bench/bench_synth.mjs [--clips N] [--lookahead K] [--iterations 0,3,5,10,20]
-//          [--seconds S] [--model M.mpm]
+// Usage: node tools/bench/bench_synth.mjs [--clips N] [--seconds S] [--model M.mpm]
 //   Figures are CPU time (of this process; of the stage benchmark for the split),
 //   the best of repetitions filling S seconds each (default 1): the least
 //   disturbed by other jobs on a shared machine.
@@ -29,16 +28,12 @@ const repoRoot = fileURLToPath(new URL('../..', import.meta.url));
 const { values: opts } = parseArgs({
   options: {
     clips: { type: 'string', default: '3' },
-    lookahead: { type: 'string', default: '2' },
-    iterations: { type: 'string', default: '0,3,5,10,20' },
     seconds: { type: 'string', default: '1' },
     model: { type: 'string', default: process.env.MOUTHPIECE_MODEL ?? path.join('models', 'grid-s1.mpm') },
   },
 });
 const sharedDir = process.env.MOUTHPIECE_SHARED ?? path.join(repoRoot, '..', 'shared');
 const modelFile = path.resolve(repoRoot, opts.model);
-const lookahead = Number(opts.lookahead);
-const iterationCounts = opts.iterations.split(',').map(Number);
 const minSeconds = Number(opts.seconds);
 const RATE = 44100, QUANTUM = 128;
 
@@ -89,25 +84,23 @@ const heapBytes = core.HEAP8.length;
 console.log('\nWASM (package API, Node):');
 console.log(`  core instantiation ${coreMs.toFixed(0)} ms; model load from bytes ${loadMs.toFixed(1)} ms; heap after load ${(heapBytes / 2 ** 20).toFixed(1)} MiB`);
 let frames = 0;
-console.log(`  per 40 ms frame, stream.push of ${QUANTUM}-sample chunks, look-ahead ${lookahead}:`);
-for (const iterations of iterationCounts) {
-  const ms = best(() => {
-    const stream = synth.stream({ lookahead, iterations });
-    frames = 0;
-    for (let at = 0; at < samples.length; at += QUANTUM) frames += stream.push(samples.subarray(at, at + QUANTUM), RATE).length;
-    frames += stream.flush().length;
-    stream.dispose();
-  });
-  console.log(`    ${String(iterations).padStart(2)} iterations ${us(ms / frames)}`);
-}
-const PUSHES = 10000, empty = new Float32Array(0), idle = synth.stream({ lookahead });
+const streamMs = best(() => {
+  const stream = synth.stream();
+  frames = 0;
+  for (let at = 0; at < samples.length; at += QUANTUM) frames += stream.push(samples.subarray(at, at + QUANTUM), RATE).length;
+  frames += stream.flush().length;
+  stream.dispose();
+});
+console.log(`  per ${(1000 / synth.fps).toFixed(0)} ms frame, stream.push of ${QUANTUM}-sample chunks ${us(streamMs / frames)}`);
+const PUSHES = 10000, empty = new Float32Array(0), idle = synth.stream();
 idle.push(samples.subarray(0, QUANTUM), RATE);
 const pushMs = best(() => { for (let i = 0; i < PUSHES; i++) idle.push(empty, RATE); });
 idle.dispose();
 console.log(`  binding overhead per push (empty chunk) ${us(pushMs / PUSHES)}`);
 for (const iterations of [0, 20]) {
-  const offlineMs = best(() => synth.synthesize(samples, RATE, { iterations }));
-  console.log(`  offline synthesis (bc, ${iterations} iterations${iterations === DEFAULT_OFFLINE_ITERATIONS ? ', the default' : ''}) per frame ${us(offlineMs / frames)}`);
+  let out;
+  const ms = best(() => { out = synth.synthesize(samples, RATE, { iterations }); });
+  console.log(`  offline synthesis (${iterations} iterations, ${out.fps} fps) per output frame ${us(ms / out.frames)}${iterations === DEFAULT_OFFLINE_ITERATIONS ? ', the default' : ''}`);
 }
 synth.dispose();
 
@@ -115,7 +108,7 @@ synth.dispose();
 const tmp = mkdtempSync(path.join(tmpdir(), 'bench-synth-'));
 const pcmFile = path.join(tmp, 'audio.f32');
 writeFileSync(pcmFile, samples);
-const stageArgs = [modelFile, pcmFile, String(RATE), String(lookahead), opts.iterations, opts.seconds];
+const stageArgs = [modelFile, pcmFile, String(RATE), opts.seconds];
 const builds = [
   ['native', process.env.MOUTHPIECE_BENCH_STAGES ?? path.join(repoRoot, 'build', 'native', 'tools', 'bench', 'bench_synth_stages'), []],
   ['WASM (Node)', process.env.MOUTHPIECE_BENCH_STAGES_WASM ?? path.join(repoRoot, 'build', 'bench-wasm', 'bench_synth_stages.cjs'), ['node', '--no-experimental-fetch']],  // the glue would fetch() its .wasm in Node 20

@@ -7,7 +7,7 @@
 // machine's preemption does not inflate), and counting non-finite outputs.
 // Flat columns are the pass.
 //
-//   node tools/bench/soak_node.mjs [--minutes 60] [--lookahead 0] [--fast]
+//   node tools/bench/soak_node.mjs [--minutes 60] [--fast]
 // --fast pushes as fast as it can (the same audio-hours, sooner).
 // Audio: held-out GRID s1 speech with pauses, looped (a synthetic voice-like
 // signal where the shared data is missing).
@@ -21,7 +21,7 @@ const arg = (name, fallback) => {
   const i = process.argv.indexOf(`--${name}`);
   return i > 0 ? Number(process.argv[i + 1]) : fallback;
 };
-const minutes = arg('minutes', 60), lookahead = arg('lookahead', 0);
+const minutes = arg('minutes', 60);
 const fast = process.argv.includes('--fast');
 const RATE = 44100, QUANTUM = 128;
 
@@ -44,13 +44,13 @@ function audio() {
 
 const { samples, what } = audio();
 const synth = await createSynthesizer();
-const stream = synth.stream({ lookahead });
+const stream = synth.stream();
 const wasmMiB = () => {
   // The core's memory: the largest WebAssembly.Memory-backed ArrayBuffer Node reports is close enough;
   // process.memoryUsage().arrayBuffers includes it.
   return process.memoryUsage().arrayBuffers / 2 ** 20;
 };
-console.log(`soak: ${minutes} min, ${fast ? 'as fast as possible' : 'real time'}, lookahead ${lookahead}, ${what} (${(samples.length / RATE).toFixed(1)} s looped), ${RATE} Hz in ${QUANTUM}-sample pushes`);
+console.log(`soak: ${minutes} min, ${fast ? 'as fast as possible' : 'real time'}, latency ${stream.latencyMs} ms, ${what} (${(samples.length / RATE).toFixed(1)} s looped), ${RATE} Hz in ${QUANTUM}-sample pushes`);
 console.log('  min  audio_s   frames  rss_MiB  heap_MiB  buffers_MiB  us/frame(mean)  us/frame(p99)  cpu_us/frame  nonfinite');
 
 let at = 0, frames = 0, nonFinite = 0, audioSeconds = 0;

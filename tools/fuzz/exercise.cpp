@@ -54,10 +54,10 @@ Outcome use(const synth::Model& model) {
     const synth::SynthResult b = synth::synthesize(model, pcm.data(), pcm.size(), 16000.0, hmm);
     if (auto bad = checkResult(b, "offline hmm"); !bad.empty()) return {Outcome::SilentNaN, bad};
 
-    // Streaming at 44.1 kHz (the resampler's path) with look-ahead and refinement.
+    // Streaming at 44.1 kHz (the resampler's path).
     std::vector<float> pcm44(size_t(pcm.size() * 44100 / 16000));
     for (size_t i = 0; i < pcm44.size(); ++i) pcm44[i] = pcm[size_t(i * 16000 / 44100)];
-    synth::StreamingSynthesizer stream(model, 44100.0, 2, 2);
+    synth::StreamingSynthesizer stream(model, 44100.0);
     std::string bad;
     int frames = 0;
     const auto check = [&](const synth::StreamFrame& f) {

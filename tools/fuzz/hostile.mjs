@@ -62,12 +62,12 @@ export const HOSTILE = [
       setValues(basis, [...b, ...b.subarray(0, 4 * cols)]);
       basis.shape = [basis.shape[0] + 4, cols];
     } },
-  { name: 'num-mel-bins-1e9', field: 'mfcc/num_mel_bins',
+  { name: 'num-mel-bins-1e9', field: 'front/fbank/num_mel_bins',
     what: 'num_mel_bins 1e9 asked for 32 GB',
-    change: (c) => c.meta.set('mfcc/num_mel_bins', '1000000000') },
-  { name: 'delta-window-int-max', field: 'mfcc/delta_window',
+    change: (c) => c.meta.set('front/fbank/num_mel_bins', '1000000000') },
+  { name: 'delta-window-int-max', field: 'front/fbank/delta_window',
     what: 'delta_window 2147483647 took 13 s for 6 s of audio, and again at every stream()',
-    change: (c) => c.meta.set('mfcc/delta_window', '2147483647') },
+    change: (c) => c.meta.set('front/fbank/delta_window', '2147483647') },
   { name: 'nan-visual-alpha', field: 'gp/visual/alpha',
     what: 'a NaN in gp/visual/alpha: synthesis exited 0 with empty columns',
     change: setArray('gp/visual/alpha', (v) => { v[17] = NaN; }) },
@@ -88,19 +88,16 @@ export function hostileModels(modelBytes = readFileSync(shippedModel)) {
   return HOSTILE.map(({ change, ...h }) => ({ ...h, bytes: edit(modelBytes, change) }));
 }
 
-// The fuzzers' seed: the shipped model with every MFCC field and a VTLN
-// section (a small reference GMM over 23 log-mel bins), so one file reaches
-// every loader and field. With `lite`
+// The fuzzers' seed: the shipped model with a VTLN section in its front end
+// (a small reference GMM over its log-mel bins), so one file reaches every
+// loader and field. With `lite`
 // the model keeps fewer Viterbi states and support points (rows of alpha and
 // states, blocks of var_mat: still consistent, its GP sums shorter), so a
 // case costs less while every loader and code path is the same.
 export function fuzzSeed(modelBytes = readFileSync(shippedModel), { lite = false, states = 32, support = 48 } = {}) {
   const c = readContainer(modelBytes);
   if (lite) cutModel(c, states, support);
-  // The MFCC fields models saved since the fbank/VTLN work carry (the shipped one predates them).
-  for (const [k, v] of Object.entries({ output: 'mfcc', vtln_warp: 1, vtln_low: 100, vtln_high: 6500 }))
-    if (!c.meta.has(`mfcc/${k}`)) c.meta.set(`mfcc/${k}`, String(v));
-  addVtln(c);
+  if (!c.meta.has('front/vtln/warps')) addVtln(c, Number(c.meta.get('front/fbank/num_mel_bins')));
   return writeContainer(c);
 }
 
@@ -127,7 +124,7 @@ function cutModel(c, states, support) {
 }
 
 // What VtlnModel::save writes (src/audio/vtln.cpp), with plausible values.
-function addVtln(c, dim = 23, components = 4) {
+function addVtln(c, dim, components = 4) {
   const f32 = (shape, f) => {
     const n = shape.reduce((a, b) => a * b, 1);
     const a = { dtype: 'f32', shape };
@@ -137,12 +134,12 @@ function addVtln(c, dim = 23, components = 4) {
   const meta = { warps: '0.9,0.95,1,1.05,1.1', 'gate/margin_db': 6, 'gate/floor_rise_db_per_frame': 0.01,
     forget_frames: 2000, warmup_frames: 10, prior_per_frame: 0.5, hysteresis: 0.1,
     'cmvn/prior_frames': 200, 'cmvn/time_constant_frames': 400 };
-  for (const [k, v] of Object.entries(meta)) c.meta.set(`vtln/${k}`, String(v));
-  c.arrays.set('vtln/cmvn/prior_mean', f32([dim], (i) => 3 - 0.1 * i));
-  c.arrays.set('vtln/cmvn/prior_var', f32([dim], () => 4));
-  c.arrays.set('vtln/gmm/weights', f32([components], () => 1 / components));
-  c.arrays.set('vtln/gmm/means', f32([components, dim], (i) => Math.sin(i)));
-  c.arrays.set('vtln/gmm/variances', f32([components, dim], (i) => 0.5 + (i % 3) * 0.25));
+  for (const [k, v] of Object.entries(meta)) c.meta.set(`front/vtln/${k}`, String(v));
+  c.arrays.set('front/vtln/cmvn/prior_mean', f32([dim], (i) => 3 - 0.1 * i));
+  c.arrays.set('front/vtln/cmvn/prior_var', f32([dim], () => 4));
+  c.arrays.set('front/vtln/gmm/weights', f32([components], () => 1 / components));
+  c.arrays.set('front/vtln/gmm/means', f32([components, dim], (i) => Math.sin(i)));
+  c.arrays.set('front/vtln/gmm/variances', f32([components, dim], (i) => 0.5 + (i % 3) * 0.25));
 }
 
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
