@@ -34,7 +34,7 @@ struct TrainOptions {
     int channels = 128, blocks = 5, kernel = 3;
     int future = 2;             // frames (10 ms each) of look-ahead
     double dropout = 0.1, weightDecay = 1e-4, learningRate = 2e-3;
-    int epochs = 30, batchSize = 16;
+    int epochs = 60, batchSize = 16;  // 60: validation loss 0.592 against 0.618 at 30 (models/README.md)
     std::vector<double> vtlpWarps = {0.80, 0.85, 0.90, 0.95, 1.0, 1.05, 1.10, 1.15, 1.20, 1.25};  // drawn uniformly
     double voiceFraction = 0.5;       // of the training copies spoken by a TTS voice (when there are voices)
     double validationFraction = 0.1;  // of the clips, held out of the encoder's training
