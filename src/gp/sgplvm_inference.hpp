@@ -20,8 +20,7 @@ struct SgplvmModel;
 
 class SgplvmInference {
 public:
-    // Bounds on a loaded model: frames of audio context each side, Viterbi states (K x K transitions).
-    static constexpr int kMaxContext = 64;
+    // Bound on a loaded model's Viterbi states (K x K transitions).
     static constexpr int kMaxStates = 2048;
     // numStates training latent points (a seeded random subset) become the
     // Viterbi states.
