@@ -11,10 +11,17 @@
 //   against the speaker's real mouth; --strangers scores every clip of another
 //   corpus (other speakers, projected onto the same AAM) against their own
 //   tracked mouths. The baselines are trained once and scored on every set.
+//   "stream-warm" is the stream whose normaliser has already heard the clip
+//   once (a second pass; its first pass is "stream", every clip a cold start
+//   of about 3 s): the gap between them is the live normaliser's warm-up cost.
+//   With --baselines the last set also gets a per-clip table of the stream
+//   against the audio-energy baseline.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -47,6 +54,7 @@ double now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 struct Row {
     std::string name;
     double rms = 0, lmd = 0, corr = 0, spread = 0, usPerFrame = 0;
+    std::vector<double> clipCorr;  // per clip (NaN where too few usable frames)
 };
 
 // Standard deviation of x.
@@ -63,7 +71,10 @@ Row score(const std::string& name, const std::vector<eval::EvalSequence>& seqs,
         std::vector<Eigen::Index> rows;
         for (Eigen::Index k = 0; k < s.visual.rows(); ++k)
             if (s.usable[size_t(k)]) rows.push_back(k);
-        if (rows.size() < 3) continue;
+        if (rows.size() < 3) {
+            row.clipCorr.push_back(std::nan(""));
+            continue;
+        }
         Eigen::MatrixXd lm(s.visual.rows(), 136);
         for (Eigen::Index k = 0; k < lm.rows(); ++k)
             lm.row(k) = aam.shapeFromParams(predicted[i].row(k).transpose().cast<float>()).cast<double>().transpose();
@@ -74,6 +85,7 @@ Row score(const std::string& name, const std::vector<eval::EvalSequence>& seqs,
         lmdFrames += double(rows.size());
         const Eigen::VectorXd po = eval::mouthOpening(predLm), to = eval::mouthOpening(trueLm);
         corr.push_back(eval::pearson(po, to));
+        row.clipCorr.push_back(corr.back());
         spread.push_back(sd(po) / sd(to));
     }
     auto mean = [](const std::vector<double>& v) {
@@ -90,22 +102,35 @@ Row score(const std::string& name, const std::vector<eval::EvalSequence>& seqs,
     return row;
 }
 
-// The live synthesiser fed in 10 ms chunks; the frame nearest each video frame's centre.
+// The live synthesiser fed in 10 ms chunks; the frame nearest each video
+// frame's centre. With `warm`, the clip is first streamed once (padded to
+// whole 10 ms hops, so the second pass keeps the frame grid) and the second
+// pass is returned.
 Eigen::MatrixXd streamed(const synth::Model& model, const train::AudioTrack& audio, Eigen::Index videoFrames,
-                         double& seconds, long& frames) {
+                         bool warm, double& seconds, long& frames) {
     synth::StreamingSynthesizer stream(model, audio.sampleRate);
     std::vector<float> p;
     auto collect = [&](const synth::StreamFrame& f) { p.insert(p.end(), f.params, f.params + model.paramCount()); };
     const size_t chunk = size_t(audio.sampleRate / 100);
+    auto pushAll = [&](const std::vector<float>& samples) {
+        for (size_t i = 0; i < samples.size(); i += chunk)
+            stream.push(samples.data() + i, std::min(chunk, samples.size() - i), collect);
+    };
+    Eigen::Index skip = 0;
+    if (warm) {
+        std::vector<float> preRoll = audio.samples;
+        preRoll.resize((preRoll.size() + chunk - 1) / chunk * chunk, 0.0f);
+        pushAll(preRoll);
+        skip = Eigen::Index(preRoll.size() / chunk);
+    }
     const double t0 = now();
-    for (size_t i = 0; i < audio.samples.size(); i += chunk)
-        stream.push(audio.samples.data() + i, std::min(chunk, audio.samples.size() - i), collect);
+    pushAll(audio.samples);
     stream.finish(collect);
     seconds += now() - t0;
-    const Eigen::Index T = Eigen::Index(p.size()) / model.paramCount();
+    const Eigen::Index T = Eigen::Index(p.size()) / model.paramCount() - skip;
     frames += T;
     using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const Eigen::MatrixXf all = Eigen::Map<RowMat>(p.data(), T, model.paramCount());
+    const Eigen::MatrixXf all = Eigen::Map<RowMat>(p.data() + skip * model.paramCount(), T, model.paramCount());
     const synth::FrameRates rates = model.frameRates();
     Eigen::MatrixXd out(videoFrames, all.cols());
     for (Eigen::Index t = 0; t < videoFrames; ++t)
@@ -130,13 +155,14 @@ EvalSet evalSet(std::string label, std::vector<train::TrainingClip> clips, const
 // The model's own rows: the stream, the encoder offline, the paper's A and B.
 std::vector<Row> modelRows(const synth::Model& model, const EvalSet& set) {
     std::vector<Row> rows;
-    {
+    for (const bool warm : {false, true}) {
         std::vector<Eigen::MatrixXd> predicted;
         double seconds = 0;
         long frames = 0;
         for (size_t i = 0; i < set.clips.size(); ++i)
-            predicted.push_back(streamed(model, set.clips[i].audio.front(), set.seqs[i].visual.rows(), seconds, frames));
-        Row r = score("stream", set.seqs, predicted, model.aam);
+            predicted.push_back(
+                streamed(model, set.clips[i].audio.front(), set.seqs[i].visual.rows(), warm, seconds, frames));
+        Row r = score(warm ? "stream-warm" : "stream", set.seqs, predicted, model.aam);
         r.usPerFrame = 1e6 * seconds / double(frames);
         rows.push_back(r);
     }
@@ -168,6 +194,27 @@ void printRows(const EvalSet& set, const std::vector<Row>& rows) {
     for (const auto& r : rows)
         std::printf("%-16s %10.4g %8.3f %11.3f %8.3f %13.1f\n", r.name.c_str(), r.rms, r.lmd, r.corr, r.spread,
                     r.usPerFrame);
+    std::fflush(stdout);
+}
+
+const Row& rowNamed(const std::vector<Row>& rows, const std::string& name) {
+    for (const auto& r : rows)
+        if (r.name == name) return r;
+    throw std::logic_error("no row " + name);
+}
+
+// Per clip: the stream's mouth-opening correlation against the energy baseline's.
+void printAgainstEnergy(const EvalSet& set, const std::vector<Row>& rows) {
+    const Row &stream = rowNamed(rows, "stream"), &energy = rowNamed(rows, "energy");
+    std::printf("\n%s: per clip, mouth_corr of the stream and of the energy baseline\n", set.label.c_str());
+    std::printf("%-24s %8s %8s %8s\n", "clip", "stream", "energy", "gain");
+    int above = 0, scored = 0;
+    for (size_t i = 0; i < set.clips.size(); ++i) {
+        const double s = stream.clipCorr[i], e = energy.clipCorr[i];
+        std::printf("%-24s %8.3f %8.3f %+8.3f\n", set.clips[i].id.c_str(), s, e, s - e);
+        if (std::isfinite(s) && std::isfinite(e)) ++scored, above += s > e;
+    }
+    std::printf("stream above energy on %d of %d clips\n", above, scored);
     std::fflush(stdout);
 }
 
@@ -250,6 +297,7 @@ int main(int argc, char** argv) {
                 }
             }
             for (size_t k = 0; k < sets.size(); ++k) printRows(sets[k], rows[k]);
+            printAgainstEnergy(sets.back(), rows.back());
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_stream: %s\n", e.what());
