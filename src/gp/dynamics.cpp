@@ -39,19 +39,21 @@ void scatterAddRows(const Mat& G, const std::vector<int>& rows, Mat& dX) {
 }
 
 double dynamicsLogPrior(const Kernel& kernel, double logBeta, const Mat& X, const Transitions& tr, Approx approx,
-                        const Mat& Xu, Mat* dX, GpGradient* grad) {
+                        const Mat& Xu, Mat* dX, GpGradient* grad, const SumAcrossRanks* sum) {
     constexpr double kLog2Pi = 1.8378770664093454836;
     const Mat first = gatherRows(X, tr.firsts);
     double L = -0.5 * first.squaredNorm() - 0.5 * static_cast<double>(first.size()) * kLog2Pi;
+    if (sum) (*sum)(&L, 1);
     if (dX) scatterAddRows(-first, tr.firsts, *dX);
-    if (tr.from.empty()) {  // only single-frame sequences: no transitions to model
+    if (tr.from.empty()) {
+        if (sum) throw std::invalid_argument("dynamics: a rank's shard has no transitions");  // only single-frame sequences: no transitions to model
         if (grad) *grad = GpGradient{Mat(), Mat::Zero(Xu.rows(), Xu.cols()), Vec::Zero(kernel.numParams()), 0.0, Mat()};
         return L;
     }
     const Mat Xin = gatherRows(X, tr.from), Xout = gatherRows(X, tr.to);
     GpGradient g;
     const bool needGrad = dX || grad;
-    L += gpLogLikelihood(kernel, logBeta, Xin, Xout, approx, Xu, needGrad ? &g : nullptr, dX != nullptr);
+    L += gpLogLikelihood(kernel, logBeta, Xin, Xout, approx, Xu, needGrad ? &g : nullptr, dX != nullptr, sum);
     if (dX) {
         scatterAddRows(g.dX, tr.from, *dX);
         scatterAddRows(g.dY, tr.to, *dX);

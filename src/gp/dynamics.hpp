@@ -28,7 +28,9 @@ void scatterAddRows(const Mat& G, const std::vector<int>& rows, Mat& dX);
 
 // Log prior of X; adds dlogP/dX to *dX (N x q, may be null) and fills *grad with
 // the gradient wrt the dynamics kernel, log beta and inducing points (may be null).
+// With `sum`, X holds this rank's sequences (each rank must have a transition)
+// and the prior is all ranks' (gp/data_parallel.hpp).
 double dynamicsLogPrior(const Kernel& kernel, double logBeta, const Mat& X, const Transitions& tr, Approx approx,
-                        const Mat& Xu, Mat* dX, GpGradient* grad);
+                        const Mat& Xu, Mat* dX, GpGradient* grad, const SumAcrossRanks* sum = nullptr);
 
 }  // namespace mp::gp

@@ -1,7 +1,11 @@
 #include "gp/gp_likelihood.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <utility>
+#include <vector>
 #include <stdexcept>
 
 namespace mp::gp {
@@ -45,7 +49,9 @@ void checkShapes(const Kernel& kernel, const Mat& X, const Mat& Y, Approx approx
 // through A = K_uu + K_uf Lambda^-1 K_fu = Lu B Lu^T (Woodbury), B = I + V Lambda^-1 V^T
 // (well conditioned). Every O(N) step is a plain matrix product (GEMM/SYRK,
 // much faster than triangular solves with N right-hand sides), using the
-// explicit inverse of the M x M triangular factor.
+// explicit inverse of the M x M triangular factor. The frames enter B and C
+// only through the sums V Lambda^-1 V^T and V Lambda^-1 Y, reduced across
+// ranks when the frames are sharded.
 struct SparseFactors {
     Mat Kuf;      // M x N
     Mat Linv;     // Lu^-1, Lu = chol(K_uu + jitter)
@@ -56,8 +62,21 @@ struct SparseFactors {
     Mat C;        // A^-1 K_uf Lambda^-1 Y, M x D
 };
 
+// Sums the blocks in place across ranks (one call, the blocks packed in order).
+void sumBlocks(const SumAcrossRanks* sum, std::initializer_list<std::pair<double*, Eigen::Index>> blocks) {
+    if (!sum) return;
+    std::vector<double> buf;
+    for (const auto& [p, n] : blocks) buf.insert(buf.end(), p, p + n);
+    (*sum)(buf.data(), buf.size());
+    size_t o = 0;
+    for (const auto& [p, n] : blocks) {
+        std::copy(buf.begin() + long(o), buf.begin() + long(o) + n, p);
+        o += size_t(n);
+    }
+}
+
 SparseFactors sparseFactors(const Kernel& kernel, double noiseVar, const Mat& X, const Mat& Y, Approx approx,
-                            const Mat& Xu) {
+                            const Mat& Xu, const SumAcrossRanks* sum) {
     const Eigen::Index M = Xu.rows();
     const Mat I = Mat::Identity(M, M);
     SparseFactors f;
@@ -70,30 +89,36 @@ SparseFactors sparseFactors(const Kernel& kernel, double noiseVar, const Mat& X,
         f.lambda = (kernel.diag(X) - f.V.colwise().squaredNorm().transpose()).cwiseMax(0.0).array() + noiseVar;
     else
         f.lambda = Vec::Constant(X.rows(), noiseVar);
-    Mat B = Mat::Identity(M, M);  // I + V Lambda^-1 V^T by a symmetric rank update
-    B.selfadjointView<Eigen::Lower>().rankUpdate(f.V * f.lambda.cwiseSqrt().cwiseInverse().asDiagonal());
-    B = B.selfadjointView<Eigen::Lower>();
-    const Eigen::LLT<Mat> LB = choleskyWithJitter(B, 0.0, "I + V Lambda^-1 V^T");
+    Mat VLV = Mat::Zero(M, M);  // V Lambda^-1 V^T by a symmetric rank update
+    VLV.selfadjointView<Eigen::Lower>().rankUpdate(f.V * f.lambda.cwiseSqrt().cwiseInverse().asDiagonal());
+    VLV = VLV.selfadjointView<Eigen::Lower>();
+    Mat VLY = f.V * (f.lambda.cwiseInverse().asDiagonal() * Y);
+    sumBlocks(sum, {{VLV.data(), VLV.size()}, {VLY.data(), VLY.size()}});
+    const Eigen::LLT<Mat> LB = choleskyWithJitter(I + VLV, 0.0, "I + V Lambda^-1 V^T");
     f.logDetB = 2.0 * LB.matrixLLT().diagonal().array().log().sum();
     f.Binv = LB.solve(I);
     // C = Lu^-T B^-1 V Lambda^-1 Y.
-    f.C.noalias() = f.Linv.transpose() * (f.Binv * (f.V * (f.lambda.cwiseInverse().asDiagonal() * Y)));
+    f.C.noalias() = f.Linv.transpose() * (f.Binv * VLY);
     return f;
 }
 
 double sparseLogLikelihood(const Kernel& kernel, double logBeta, const Mat& X, const Mat& Y, Approx approx,
-                           const Mat& Xu, GpGradient* grad, bool wantDY) {
+                           const Mat& Xu, GpGradient* grad, bool wantDY, const SumAcrossRanks* sum) {
     const double noiseVar = std::exp(-logBeta);
-    const double N = static_cast<double>(X.rows()), D = static_cast<double>(Y.cols());
-    const SparseFactors f = sparseFactors(kernel, noiseVar, X, Y, approx, Xu);
+    const double D = static_cast<double>(Y.cols());
+    const SparseFactors f = sparseFactors(kernel, noiseVar, X, Y, approx, Xu, sum);
     const Vec lambdaInv = f.lambda.cwiseInverse();
-    // alpha = Sigma^-1 Y = Lambda^-1 (Y - K_fu A^-1 K_uf Lambda^-1 Y).
+    // alpha = Sigma^-1 Y = Lambda^-1 (Y - K_fu A^-1 K_uf Lambda^-1 Y), row by row.
     Mat alpha = Y;
     alpha.noalias() -= f.Kuf.transpose() * f.C;
     alpha = lambdaInv.asDiagonal() * alpha;
-    const double logDet = f.lambda.array().log().sum() + f.logDetB;
-    const double L = -0.5 * D * logDet - 0.5 * Y.cwiseProduct(alpha).sum() - 0.5 * N * D * kLog2Pi;
-    if (!grad) return L;
+    // Sums over frames: [N, log|Lambda|, Y . alpha], then for the gradient
+    // V alpha and (FITC) V diag(gLambda) V^T.
+    double totals[3] = {static_cast<double>(X.rows()), f.lambda.array().log().sum(), Y.cwiseProduct(alpha).sum()};
+    if (!grad) {
+        sumBlocks(sum, {{totals, 3}});
+        return -0.5 * D * (totals[1] + f.logDetB) - 0.5 * totals[2] - 0.5 * totals[0] * D * kLog2Pi;
+    }
 
     // dL/dSigma = (alpha alpha^T - D Sigma^-1) / 2, never formed (N x N). Its
     // diagonal gives dL/dLambda; [Sigma^-1]_ii = 1/lambda_i - v_i^T B^-1 v_i / lambda_i^2.
@@ -106,27 +131,34 @@ double sparseLogLikelihood(const Kernel& kernel, double logBeta, const Mat& X, c
     // dL/dV = 2 V H = (V alpha) alpha^T - D B^-1 V Lambda^-1 [- 2 V diag(gLambda)],
     // using V Sigma^-1 = B^-1 V Lambda^-1; then dK_uf = Lu^-T dL/dV and
     // dK_uu = -Lu^-T (V H V^T) Lu^-1 with V Sigma^-1 V^T = I - B^-1.
-    const Mat Va = f.V * alpha;
+    Mat Va = f.V * alpha;
+    Mat VGVt = Mat::Zero(Xu.rows(), Xu.rows());
+    if (approx == Approx::Fitc) VGVt.noalias() = (f.V * gLambda.asDiagonal()) * f.V.transpose();
+    sumBlocks(sum, {{totals, 3}, {Va.data(), Va.size()}, {VGVt.data(), VGVt.size()}});
+    const double L = -0.5 * D * (totals[1] + f.logDetB) - 0.5 * totals[2] - 0.5 * totals[0] * D * kLog2Pi;
     Mat gV = Va * alpha.transpose();
     gV.noalias() -= D * (W * lambdaInv.asDiagonal());
     Mat VHVt = 0.5 * (Va * Va.transpose() - D * (Mat::Identity(Xu.rows(), Xu.rows()) - f.Binv));
     if (approx == Approx::Fitc) {
-        const Mat VG = f.V * gLambda.asDiagonal();
-        gV -= 2.0 * VG;
-        VHVt.noalias() -= VG * f.V.transpose();
+        gV -= 2.0 * (f.V * gLambda.asDiagonal());
+        VHVt -= VGVt;
     }
     const auto LinvT = f.Linv.triangularView<Eigen::Lower>().transpose();
     const Mat gKuf = LinvT * gV;
     Mat gKuu = -(LinvT * VHVt) * f.Linv.triangularView<Eigen::Lower>();
     gKuu = 0.5 * (gKuu + gKuu.transpose()).eval();
 
+    // This shard's frames' share (K_uf and the FITC diagonal), summed; then K_uu's, the same on every rank.
     grad->dX = Mat::Zero(X.rows(), X.cols());
     grad->dXu = Mat::Zero(Xu.rows(), Xu.cols());
     grad->dKernel = Vec::Zero(kernel.numParams());
     kernel.crossGrad(Xu, X, gKuf, &grad->dKernel, &grad->dXu, &grad->dX);
-    kernel.symGrad(Xu, gKuu, &grad->dKernel, &grad->dXu);
     if (approx == Approx::Fitc) kernel.diagGrad(X, gLambda, &grad->dKernel, &grad->dX);
     grad->dLogBeta = -noiseVar * gLambda.sum();
+    sumBlocks(sum, {{grad->dKernel.data(), grad->dKernel.size()},
+                    {grad->dXu.data(), grad->dXu.size()},
+                    {&grad->dLogBeta, 1}});
+    kernel.symGrad(Xu, gKuu, &grad->dKernel, &grad->dXu);
     if (wantDY) grad->dY = -alpha;
     return L;
 }
@@ -173,10 +205,13 @@ Approx parseApprox(const std::string& name) {
 }
 
 double gpLogLikelihood(const Kernel& kernel, double logBeta, const Mat& X, const Mat& Y, Approx approx,
-                       const Mat& Xu, GpGradient* grad, bool wantDY) {
+                       const Mat& Xu, GpGradient* grad, bool wantDY, const SumAcrossRanks* sum) {
     checkShapes(kernel, X, Y, approx, Xu);
-    if (approx == Approx::Exact) return exactLogLikelihood(kernel, logBeta, X, Y, grad, wantDY);
-    return sparseLogLikelihood(kernel, logBeta, X, Y, approx, Xu, grad, wantDY);
+    if (approx == Approx::Exact) {
+        if (sum) throw std::invalid_argument("GP: the exact GP cannot be evaluated on shards of the frames");
+        return exactLogLikelihood(kernel, logBeta, X, Y, grad, wantDY);
+    }
+    return sparseLogLikelihood(kernel, logBeta, X, Y, approx, Xu, grad, wantDY, sum);
 }
 
 PredictionVectors predictionVectors(const Kernel& kernel, double logBeta, const Mat& X, const Mat& Y, Approx approx,
@@ -194,7 +229,7 @@ PredictionVectors predictionVectors(const Kernel& kernel, double logBeta, const 
         return p;
     }
     // Mean weights A^-1 K_uf Lambda^-1 Y, variance matrix K_uu^-1 - A^-1.
-    const SparseFactors f = sparseFactors(kernel, p.noiseVar, X, Y, approx, Xu);
+    const SparseFactors f = sparseFactors(kernel, p.noiseVar, X, Y, approx, Xu, nullptr);
     p.support = Xu;
     p.alpha = f.C;
     p.varMat = f.Linv.transpose() * (Mat::Identity(Xu.rows(), Xu.rows()) - f.Binv) * f.Linv;

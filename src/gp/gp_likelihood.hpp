@@ -11,6 +11,7 @@
 // the outputs are latent points too.
 #include <string>
 
+#include "gp/data_parallel.hpp"
 #include "gp/kernel.hpp"
 
 namespace mp::gp {
@@ -28,9 +29,12 @@ struct GpGradient {
 };
 
 // Returns log p(Y | X); fills *grad (if not null) with its gradient.
-// Xu is ignored (may be empty) for Approx::Exact.
+// Xu is ignored (may be empty) for Approx::Exact. With `sum` (sparse only), X
+// and Y are this rank's shard of the frames: the value and the gradients wrt
+// Xu, the kernel and log beta are those of all ranks' frames, dX and dY this
+// shard's rows.
 double gpLogLikelihood(const Kernel& kernel, double logBeta, const Mat& X, const Mat& Y, Approx approx,
-                       const Mat& Xu, GpGradient* grad, bool wantDY = false);
+                       const Mat& Xu, GpGradient* grad, bool wantDY = false, const SumAcrossRanks* sum = nullptr);
 
 // What prediction at new inputs needs: mean = k(x, S) alpha, variance
 // = k(x, x) - k(x, S) C k(S, x) + 1/beta, with S the support points (X for the

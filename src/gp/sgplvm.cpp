@@ -1,10 +1,13 @@
 #include "gp/sgplvm.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "common/random.hpp"
 
@@ -68,6 +71,43 @@ Objective guarded(const SgplvmObjective& obj) {
     };
 }
 
+// Rank `rank`'s share of the sequences: a contiguous run, cut where the
+// cumulative frame count crosses rank/ranks of the total; rows of the data
+// already centred on the means of all frames, from row `firstRow`.
+struct Shard {
+    SgplvmData data;
+    int firstRow = 0;
+};
+
+Shard shardOf(const SgplvmData& d, int rank, int ranks) {
+    const int S = static_cast<int>(d.spans.size());
+    if (ranks > S) throw std::invalid_argument("SGPLVM: " + std::to_string(ranks) + " ranks for " + std::to_string(S) +
+                                               " sequences");
+    // Boundaries b[r] (first sequence of rank r), every rank at least one sequence.
+    const double N = static_cast<double>(d.Y.rows());
+    std::vector<int> b(size_t(ranks) + 1, S);
+    b[0] = 0;
+    for (int r = 1; r < ranks; ++r) {
+        int s = 0;
+        while (s < S && d.spans[size_t(s)].start < N * r / ranks) ++s;
+        b[size_t(r)] = std::clamp(s, b[size_t(r) - 1] + 1, S - (ranks - r));
+    }
+    const int from = b[size_t(rank)], to = b[size_t(rank) + 1];
+    Shard shard;
+    SgplvmData& out = shard.data;
+    out.audioMean = d.audioMean;
+    out.visualMean = d.visualMean;
+    const int first = d.spans[size_t(from)].start, end = d.spans[size_t(to - 1)].start + d.spans[size_t(to - 1)].length;
+    out.Y = d.Y.middleRows(first, end - first);
+    out.Z = d.Z.middleRows(first, end - first);
+    for (int s = from; s < to; ++s) out.spans.push_back({d.spans[size_t(s)].start - first, d.spans[size_t(s)].length});
+    out.transitions = makeTransitions(out.spans, end - first);
+    if (out.transitions.from.empty())
+        throw std::invalid_argument("SGPLVM: rank " + std::to_string(rank) + "'s sequences have no transitions");
+    shard.firstRow = first;
+    return shard;
+}
+
 }  // namespace
 
 void SgplvmConfig::validate() const {
@@ -129,8 +169,11 @@ Mat pcaLatentInit(const Mat& Y, const Mat& Z, int q) {
 
 // ---- Objective ---------------------------------------------------------------
 
-SgplvmObjective::SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape)
-    : data_(data), cfg_(cfg), shape_(shape) {
+SgplvmObjective::SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape,
+                                 DataParallel parallel)
+    : data_(data), cfg_(cfg), shape_(shape), parallel_(std::move(parallel)) {
+    if (parallel_.sum && (cfg_.learnLatent || !sparse(cfg_.approx)))
+        throw std::invalid_argument("SgplvmObjective: data-parallel evaluation needs the latent held fixed and a sparse GP");
     numParams_ = static_cast<int>(pack(shape).size());
 }
 
@@ -205,13 +248,13 @@ double SgplvmObjective::evaluate(const SgplvmParams& p, Vec* grad, Terms* terms)
     const bool wantGrad = grad != nullptr;
     Terms t;
     t.audio = gpLogLikelihood(p.audio.kernel, p.audio.logBeta, X, data_.Y, cfg_.approx, p.audio.inducing,
-                              wantGrad ? &gA : nullptr);
+                              wantGrad ? &gA : nullptr, false, sum());
     t.visual = gpLogLikelihood(p.visual.kernel, p.visual.logBeta, X, data_.Z, cfg_.approx, p.visual.inducing,
-                               wantGrad ? &gZ : nullptr);
+                               wantGrad ? &gZ : nullptr, false, sum());
     Mat dXdyn = Mat::Zero(X.rows(), X.cols());
     if (cfg_.dynamics)
         t.dynamics = dynamicsLogPrior(p.dyn.kernel, p.dyn.logBeta, X, data_.transitions, dynamicsApprox(cfg_),
-                                      p.dyn.inducing, wantGrad ? &dXdyn : nullptr, wantGrad ? &gD : nullptr);
+                                      p.dyn.inducing, wantGrad ? &dXdyn : nullptr, wantGrad ? &gD : nullptr, sum());
     if (terms) *terms = t;
     const double w = cfg_.dynamicsWeight;
     const double f = -(t.audio + t.visual + w * t.dynamics);
@@ -251,7 +294,8 @@ SgplvmObjective::Terms SgplvmObjective::terms(const Vec& theta) const {
 
 SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
                         const SgplvmConfig& cfg, const Mat& X0, const SgplvmParams* warmStart,
-                        const IterationCallback& callback, std::function<double()> clock) {
+                        const IterationCallback& callback, std::function<double()> clock,
+                        const DataParallel& parallel) {
     cfg.validate();
     keepFreedMemoryForReuse();
     SgplvmModel m;
@@ -294,7 +338,12 @@ SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std
     }
     if (X0.size()) p.X = X0;
 
-    const SgplvmObjective obj(d, cfg, p);
+    // This rank's shard (the whole data when alone), with its rows of the fixed latent points.
+    const bool sharded = static_cast<bool>(parallel.sum);
+    const Shard shard = sharded ? shardOf(d, parallel.rank, parallel.ranks) : Shard{};
+    SgplvmParams shape = p;
+    if (sharded) shape.X = p.X.middleRows(shard.firstRow, shard.data.Y.rows());
+    const SgplvmObjective obj(sharded ? shard.data : d, cfg, shape, parallel);
     OptimizeOptions o;
     o.maxIterations = cfg.maxIterations;
     o.callback = callback;

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "gp/data_parallel.hpp"
 #include "gp/dynamics.hpp"
 #include "gp/gp_likelihood.hpp"
 #include "gp/optimize.hpp"
@@ -64,10 +65,12 @@ struct SgplvmData {
 SgplvmData makeSgplvmData(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs);
 
 // The negative log posterior of the parameters on a flat vector, with its
-// gradient.
+// gradient. With `parallel`, `data` and shape.X are this rank's shard of the
+// sequences and the value is all ranks' (the latent held fixed, a sparse GP).
 class SgplvmObjective {
 public:
-    SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape);
+    SgplvmObjective(const SgplvmData& data, const SgplvmConfig& cfg, const SgplvmParams& shape,
+                    DataParallel parallel = {});
     int numParams() const { return numParams_; }
     Vec pack(const SgplvmParams& p) const;
     void unpack(const Vec& theta, SgplvmParams& p) const;  // p must have the shape given at construction
@@ -81,9 +84,11 @@ public:
 private:
     double evaluate(const Vec& theta, Vec* grad, Terms* terms) const;
     double evaluate(const SgplvmParams& p, Vec* grad, Terms* terms) const;
+    const SumAcrossRanks* sum() const { return parallel_.sum ? &parallel_.sum : nullptr; }
     const SgplvmData& data_;
     SgplvmConfig cfg_;
     SgplvmParams shape_;
+    DataParallel parallel_;
     int numParams_ = 0;
 };
 
@@ -101,9 +106,15 @@ struct SgplvmModel {
 // (and X when cfg.learnLatent) jointly. Seeded: the same inputs and seed give
 // a bit-identical model. `callback` sees every accepted iteration; `clock`
 // (seconds) enables elapsed/ETA (steady_clock if unset).
+// With `parallel` every rank passes all the sequences and the same arguments;
+// each evaluates the objective on its share of the sequences (contiguous,
+// balanced by frames), and all return the same model. One rank gives the
+// model the plain call gives. Data-parallel training needs the latent held
+// fixed and a sparse GP, and at least one transition per rank.
 SgplvmModel trainSgplvm(const std::vector<Eigen::MatrixXf>& audioSeqs, const std::vector<Eigen::MatrixXf>& visualSeqs,
                         const SgplvmConfig& cfg, const Mat& X0 = {}, const SgplvmParams* warmStart = nullptr,
-                        const IterationCallback& callback = {}, std::function<double()> clock = {});
+                        const IterationCallback& callback = {}, std::function<double()> clock = {},
+                        const DataParallel& parallel = {});
 
 // PCA initialisation of the latent points (exposed for tests and tools).
 Mat pcaLatentInit(const Mat& Y, const Mat& Z, int q);

@@ -26,6 +26,7 @@ add_executable(mp_tests
   test_gp_optimize.cpp
   test_gp_predict.cpp
   test_gp_sgplvm.cpp
+  test_gp_data_parallel.cpp
   test_gp_alloc.cpp
   test_stats_gmm.cpp
   malloc_counter.cpp
