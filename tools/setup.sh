@@ -9,6 +9,7 @@ APT_PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libkissfft-dev libstb-dev libgtest-dev libsndfile1-dev
   libdlib-dev libdlib-data ffmpeg nlohmann-json3-dev libcli11-dev libtorch-dev
+  libopenmpi-dev openmpi-bin
   emscripten chromium
   clang libclang-rt-14-dev
 )

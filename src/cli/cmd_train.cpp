@@ -1,12 +1,15 @@
 #include "cli/cmd_train.hpp"
 
 #include <cstdio>
+#include <optional>
 
 #include "cli/clip_list.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/usage_error.hpp"
 #include "common/duration.hpp"
+#include "distributed/mpi_world.hpp"
 #include "host/progress.hpp"
+#include "train/ranked_sgplvm.hpp"
 #include "train/training_clips.hpp"
 
 namespace mp::cli {
@@ -72,7 +75,9 @@ void defineTrain(CLI::App& app, TrainArgs& args) {
     app.add_flag_callback("--no-dynamics", [&cfg] { cfg.dynamics = false; }, "train without the GP dynamics prior");
 }
 
-int runTrain(const TrainArgs& args) {
+namespace {
+
+int train(const TrainArgs& args, const distributed::MpiWorld* world) {
     const io::Corpus corpus = io::loadCorpus(args.corpus);
     const auto ids = selectClips(corpus, args.clipsFile, args.clipIds, args.first);
     const aam::AamModel aam = aam::AamModel::load(args.aam);
@@ -80,6 +85,7 @@ int runTrain(const TrainArgs& args) {
     train::TrainOptions opt = args.training;
     opt.sgplvm.approx = gp::parseApprox(args.approx);
     opt.sgplvm.seed = opt.seed;
+    if (world) opt.fitSgplvm = train::fitOnRanks(*world);
     try {
         opt.validate();
     } catch (const std::invalid_argument& e) {
@@ -116,6 +122,24 @@ int runTrain(const TrainArgs& args) {
     std::fprintf(stderr, "%s frames, final objective %s -> %s\n", model.info["training_frames"].c_str(),
                  model.info["final_objective"].c_str(), args.output.c_str());
     return 0;
+}
+
+}  // namespace
+
+// Under `mpirun -np K`, rank 0 trains and the others join the SGPLVM's fit
+// (train/ranked_sgplvm.hpp); a failure on any rank ends them all.
+int runTrain(const TrainArgs& args) {
+    if (!distributed::launchedByMpirun()) return train(args, nullptr);
+    const distributed::MpiWorld world;
+    try {
+        if (world.rank() == 0) return train(args, &world);
+        train::serveSgplvmRank(world);
+        return 0;
+    } catch (const std::exception& e) {
+        if (world.size() == 1) throw;
+        std::fprintf(stderr, "mouthpiece train: rank %d of %d: error: %s\n", world.rank(), world.size(), e.what());
+        distributed::MpiWorld::abortAll(1);
+    }
 }
 
 }  // namespace mp::cli

@@ -5,6 +5,7 @@
 
 #include "cli/command_line.hpp"
 #include "cli/usage_error.hpp"
+#include "distributed/mpi_world.hpp"
 
 namespace {
 
@@ -29,6 +30,11 @@ int main(int argc, char** argv) {
         return app.exit(e);  // the help of the subcommand given, on stdout
     } catch (const CLI::ParseError& e) {
         printUsageError(commandLine.chosen(), e.what());
+        return 2;
+    }
+    if (mp::distributed::launchedByMpirun() && commandLine.chosen() != "train") {
+        // K copies of any other command would race on the same outputs.
+        printUsageError(commandLine.chosen(), "only `train` runs under mpirun (its SGPLVM fit across the ranks)");
         return 2;
     }
     try {

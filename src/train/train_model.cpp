@@ -264,7 +264,9 @@ synth::Model trainModel(const std::vector<TrainingClip>& clips, const aam::AamMo
     gp::SgplvmConfig cfg = options.sgplvm;
     cfg.learnLatent = false;
     say("SGPLVM: " + std::to_string(frames) + " frames in " + std::to_string(audioSeqs.size()) + " sequences");
-    const gp::SgplvmModel sg = gp::trainSgplvm(audioSeqs, visualSeqs, cfg, X0, nullptr, progress.sgplvmIteration);
+    const gp::SgplvmModel sg =
+        options.fitSgplvm ? options.fitSgplvm(audioSeqs, visualSeqs, cfg, X0, progress.sgplvmIteration)
+                          : gp::trainSgplvm(audioSeqs, visualSeqs, cfg, X0, nullptr, progress.sgplvmIteration);
     model.sgplvm = gp::SgplvmInference::fromModel(sg, options.hmmStates);
 
     // 4. Articulation: how far the predicted mouth opens on the held-out clips, against the speaker's.

@@ -45,6 +45,13 @@ struct TrainOptions {
     int minSegment = 10;  // shorter runs of usable frames are left out of the GPs
     uint64_t seed = 1;
     int threads = 2;      // libtorch's
+    // Fits the SGPLVM of stage 3: gp::trainSgplvm when unset, or e.g. across
+    // MPI ranks (train/ranked_sgplvm.hpp).
+    using SgplvmFit = std::function<gp::SgplvmModel(const std::vector<Eigen::MatrixXf>& audio,
+                                                    const std::vector<Eigen::MatrixXf>& visual,
+                                                    const gp::SgplvmConfig& config, const gp::Mat& X0,
+                                                    const gp::IterationCallback& callback)>;
+    SgplvmFit fitSgplvm;
 
     void validate() const;  // throws std::invalid_argument naming the field
 };

@@ -55,3 +55,16 @@ target_compile_definitions(mp_cli_tests PRIVATE
   MP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mp_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Data-parallel training through MPI, under mpirun with one and two ranks
+# (OpenMPI refuses root without the two variables; --oversubscribe lets two
+# ranks run whatever the core count).
+find_package(MPI REQUIRED COMPONENTS CXX)
+add_executable(mp_mpi_tests test_mpi_training.cpp)
+target_link_libraries(mp_mpi_tests PRIVATE mp_train GTest::gtest)
+foreach(ranks 1 2)
+  add_test(NAME MpiTraining.${ranks}_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe $<TARGET_FILE:mp_mpi_tests>)
+  set_tests_properties(MpiTraining.${ranks}_ranks PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()

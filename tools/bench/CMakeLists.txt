@@ -13,3 +13,5 @@ mp_bench(bench_synth_stages mp_core)
 mp_bench(bench_nn mp_core)
 # Native, links libtorch (src/learn).
 mp_bench(bench_learn mp_learn)
+# Native, links MPI (src/distributed): the SGPLVM fit across ranks.
+mp_bench(bench_gp_ranks mp_distributed)

@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "common/random.hpp"
 #include "gp/sgplvm.hpp"
 #include "gp/sgplvm_inference.hpp"
+#include "synthetic_sequences.hpp"
 
 using namespace mp::gp;
 
@@ -39,17 +39,7 @@ int main(int argc, char** argv) {
     const int N = arg(1, 30000), M = arg(2, 200), Md = arg(3, 100), evals = arg(4, 3), Dy = arg(5, 65),
               Dz = arg(6, 30);
     const Approx approx = parseApprox(argc > 7 ? argv[7] : "fitc");
-    const int seqLen = 100;
-    mp::Rng rng(1);
-    std::vector<Eigen::MatrixXf> audio, visual;
-    for (int done = 0; done < N; done += seqLen) {
-        const int T = std::min(seqLen, N - done);
-        Eigen::MatrixXf y(T, Dy), z(T, Dz);
-        for (int i = 0; i < y.size(); ++i) y.data()[i] = static_cast<float>(rng.normal());
-        for (int i = 0; i < z.size(); ++i) z.data()[i] = static_cast<float>(rng.normal());
-        audio.push_back(y);
-        visual.push_back(z);
-    }
+    const auto [audio, visual] = syntheticSequences(N, 100, Dy, Dz);
     SgplvmConfig cfg;  // defaults: q = 8, RBF-ARD + bias
     cfg.approx = approx;
     cfg.numInducing = M;
