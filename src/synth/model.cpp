@@ -17,6 +17,7 @@ void Model::save(io::Container& c) const {
     sgplvm.save(c, "gp/");
     c.putVector("synth/gain", gain);
     aam.save(c, "aam/");
+    if (avatar) avatar->save(c, "avatar/");
     for (const auto& [k, v] : info) c.setMeta(kInfo + k, v);
 }
 
@@ -38,6 +39,7 @@ Model Model::load(const io::Container& c) {
     m.sgplvm = gp::SgplvmInference::load(c, "gp/");
     m.gain = c.vector("synth/gain");
     m.aam = aam::AamModel::load(c, "aam/");
+    if (c.has("avatar/rest")) m.avatar = AvatarCalibration::load(c, "avatar/");
     for (const auto& [k, v] : c.allMeta())
         if (k.rfind(kInfo, 0) == 0) m.info[k.substr(kInfo.size())] = v;
     auto inconsistent = [](const std::string& what) { return io::FormatError("model is inconsistent: " + what); };
@@ -56,6 +58,8 @@ Model Model::load(const io::Container& c) {
     if (m.gain.size() != m.aam.paramCount() || !m.gain.allFinite() || (m.gain.array() <= 0).any())
         throw io::FormatError("synth/gain: expected " + std::to_string(m.aam.paramCount()) +
                               " finite positive values");
+    if (m.avatar && m.landmarkCount() != 68)
+        throw inconsistent("avatar channels need 68 landmarks, the AAM has " + std::to_string(m.landmarkCount()));
     try {
         m.frameRates();
     } catch (const std::invalid_argument& e) {

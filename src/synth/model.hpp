@@ -3,14 +3,17 @@
 // audio front end (filterbank, live normalisation, VTLN), the encoder (the
 // SGPLVM's back-constraint: normalised audio frames -> latent points), the
 // SGPLVM's inference parts (GP predictors of audio, AAM parameters and
-// dynamics, Viterbi states), the articulation gain and the AAM.
+// dynamics, Viterbi states), the articulation gain, the AAM and the avatar
+// channels' calibration.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "aam/model.hpp"
 #include "gp/sgplvm_inference.hpp"
 #include "nn/network.hpp"
+#include "synth/avatar.hpp"
 #include "synth/frame_rates.hpp"
 #include "synth/front_end.hpp"
 
@@ -27,6 +30,7 @@ struct Model {
     gp::SgplvmInference sgplvm;   // audio GP over videoRateFeatures of the front end
     Eigen::VectorXf gain;         // per AAM parameter: predictions scaled about the mean (articulation)
     aam::AamModel aam;
+    std::optional<AvatarCalibration> avatar;  // avatar channels' ranges (absent in models made before them)
     // Free-form provenance kept in the file's metadata under "info/"
     // (training clips, command, attribution).
     std::map<std::string, std::string> info;

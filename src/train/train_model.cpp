@@ -291,6 +291,13 @@ synth::Model trainModel(const std::vector<TrainingClip>& clips, const aam::AamMo
     say("articulation gain " + std::to_string(model.gain[0]) + " (predicted/true mouth-opening spread " +
         std::to_string(ratio) + " on " + std::to_string(ratios.size()) + " held-out clips)");
 
+    // 5. The avatar channels' ranges: the speaker's tracked faces.
+    if (model.landmarkCount() == 68) {
+        std::vector<Eigen::MatrixXf> tracked;
+        for (const auto& c : clips) tracked.push_back(c.landmarks);
+        model.avatar = synth::AvatarCalibration::fromTracked(tracked);
+    }
+
     std::string ids;
     for (const auto& c : clips) ids += (ids.empty() ? "" : ",") + c.id;
     model.info["training_clips"] = ids;

@@ -18,7 +18,9 @@
 //     dynamics, fitted by SCG;
 //  4. the articulation gain: the factor that makes the predicted mouth open
 //     as far as the speaker's on the validation clips (predictions regress to
-//     the mean).
+//     the mean);
+//  5. the avatar channels' calibration (synth/avatar.hpp) from the speaker's
+//     tracked faces.
 #include <functional>
 #include <string>
 #include <vector>

@@ -37,6 +37,7 @@ add_executable(mp_tests
   test_stats_significance.cpp
   test_synth.cpp
   test_synth_frame_rates.cpp
+  test_synth_avatar.cpp
   test_common.cpp
   test_hostile.cpp
 )
