@@ -5,6 +5,7 @@ add_library(mp_cli STATIC
   command_line.cpp
   clip_list.cpp
   render_video.cpp
+  avatar_export.cpp
   cmd_info.cpp
   cmd_train.cpp
   cmd_synth.cpp

@@ -1,9 +1,13 @@
 #include "cli/cmd_synth.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
 #include "aam/params_csv.hpp"
+#include "cli/avatar_export.hpp"
 #include "cli/option_checks.hpp"
 #include "io/atomic_file.hpp"
 #include "io/landmarks_csv.hpp"
@@ -19,7 +23,9 @@ namespace {
 synth::SynthResult streamRecording(const synth::Model& model, const media::AudioData& audio) {
     synth::StreamingSynthesizer stream(model, audio.sampleRate);
     std::vector<float> params, landmarks, variance;
+    synth::SynthResult r;
     auto collect = [&](const synth::StreamFrame& f) {
+        if (f.avatar) r.avatar.push_back(*f.avatar);
         params.insert(params.end(), f.params, f.params + model.paramCount());
         landmarks.insert(landmarks.end(), f.landmarks, f.landmarks + 2 * model.landmarkCount());
         variance.push_back(f.variance);
@@ -31,7 +37,6 @@ synth::SynthResult streamRecording(const synth::Model& model, const media::Audio
     const Eigen::Index T = Eigen::Index(variance.size());
     if (T == 0) throw std::invalid_argument("audio too short: not one frame");
     using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    synth::SynthResult r;
     r.fps = model.fps();
     r.params = Eigen::Map<RowMat>(params.data(), T, model.paramCount());
     r.landmarks = Eigen::Map<RowMat>(landmarks.data(), T, 2 * model.landmarkCount());
@@ -69,6 +74,10 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
     app.add_option("--landmarks", args.landmarksCsv,
                    "write the landmarks (frame,x0,y0,...,x67,y67) in video-frame pixels")
         ->type_name("LM.csv");
+    app.add_option("--blendshapes", args.blendshapes,
+                   "write the avatar channels: ARKit blend shapes as a Live Link Face CSV, or blend shapes, "
+                   "visemes and mouthOpen as JSON")
+        ->type_name("OUT.csv|OUT.json");
     CLI::Option* init =
         app.add_option("--init", args.init, "latent initialisation: the encoder (SGPLVM A) or HMM/Viterbi (SGPLVM B)")
             ->type_name("bc|hmm")
@@ -83,13 +92,24 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
         ->excludes(init)
         ->excludes(iterations);
     app.callback([&args] {
-        if (args.video.empty() && args.paramsCsv.empty() && args.landmarksCsv.empty())
-            throw CLI::ValidationError("nothing to write: give -o OUT.mp4, --params and/or --landmarks");
+        if (args.video.empty() && args.paramsCsv.empty() && args.landmarksCsv.empty() && args.blendshapes.empty())
+            throw CLI::ValidationError("nothing to write: give -o OUT.mp4, --params, --landmarks and/or --blendshapes");
+        const std::string& b = args.blendshapes;
+        auto endsWith = [&b](const char* e) {
+            const std::string s = e;
+            return b.size() >= s.size() && std::equal(s.rbegin(), s.rend(), b.rbegin(),
+                                                      [](char x, char y) { return x == std::tolower(static_cast<unsigned char>(y)); });
+        };
+        if (!b.empty() && !endsWith(".csv") && !endsWith(".json"))
+            throw CLI::ValidationError("--blendshapes: write OUT.csv (Live Link Face) or OUT.json, got '" + b + "'");
     });
 }
 
 int runSynth(const SynthArgs& args) {
     const synth::Model model = synth::Model::load(args.model);
+    if (!args.blendshapes.empty() && !model.avatar)
+        throw std::invalid_argument(args.model + " has no avatar calibration (it predates them): retrain it to write "
+                                    "blend shapes");
     const media::AudioData audio = media::readAudio(args.input);
     const auto start = std::chrono::steady_clock::now();
     synth::SynthResult r;
@@ -104,6 +124,7 @@ int runSynth(const SynthArgs& args) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!args.paramsCsv.empty()) io::writeFileAtomic(args.paramsCsv, aam::formatParamsCsv(r.params));
     if (!args.landmarksCsv.empty()) io::writeLandmarksCsv(args.landmarksCsv, r.landmarks);
+    if (!args.blendshapes.empty()) writeAvatarChannels(args.blendshapes, r.avatar, r.fps);
     if (!args.video.empty()) {
         RenderOptions opt = args.render;
         opt.audioPath = args.input;

@@ -10,7 +10,7 @@ namespace mp::cli {
 
 struct SynthArgs {
     std::string model, input;
-    std::string paramsCsv, landmarksCsv, video;  // what to write; at least one
+    std::string paramsCsv, landmarksCsv, blendshapes, video;  // what to write; at least one
     RenderOptions render;                        // with `video`: the input's audio, the side-by-side video
     std::string init = "bc";
     bool stream = false;  // through the live synthesiser, in 10 ms chunks

@@ -40,7 +40,10 @@ SynthResult decodeAll(const Model& model, const gp::Mat& X, double fps) {
         landmarks(T, 2 * model.landmarkCount());
     r.variance.resize(T);
     LatentDecoder decoder(model);
-    for (int t = 0; t < T; ++t) r.variance[t] = decoder.decode(X.row(t), params.row(t).data(), landmarks.row(t).data());
+    for (int t = 0; t < T; ++t) {
+        r.variance[t] = decoder.decode(X.row(t), params.row(t).data(), landmarks.row(t).data());
+        if (model.avatar) r.avatar.push_back(avatarFrame(*model.avatar, landmarks.row(t).data()));
+    }
     r.params = params;
     r.landmarks = landmarks;
     return r;
@@ -134,6 +137,10 @@ void StreamingSynthesizer::emit(const FrameCallback& onFrame) {
     f.variance = decoder_.decode(latent_, params_.data(), landmarks_.data());
     f.params = params_.data();
     f.landmarks = landmarks_.data();
+    if (model_.avatar) {
+        avatar_ = avatarFrame(*model_.avatar, landmarks_.data());
+        f.avatar = &avatar_;
+    }
     ++emitted_;
     onFrame(f);
 }

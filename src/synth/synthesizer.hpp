@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "nn/streaming.hpp"
+#include "synth/avatar.hpp"
 #include "synth/frame_rates.hpp"
 #include "synth/front_end.hpp"
 #include "synth/model.hpp"
@@ -43,6 +44,7 @@ struct SynthResult {
     Eigen::MatrixXf params;     // T x P, AAM parameters
     Eigen::MatrixXf landmarks;  // T x 2L, x0,y0,... in the model's video-frame pixels
     Eigen::VectorXf variance;   // T, GP predictive variance of the parameters
+    std::vector<AvatarFrame> avatar;  // T avatar channels (none if the model has no avatar calibration)
     int frames() const { return static_cast<int>(params.rows()); }
 };
 
@@ -73,6 +75,7 @@ struct StreamFrame {
     const float* params = nullptr;
     const float* landmarks = nullptr;
     float variance = 0;
+    const AvatarFrame* avatar = nullptr;  // null if the model has no avatar calibration
 };
 using FrameCallback = std::function<void(const StreamFrame&)>;
 
@@ -107,6 +110,7 @@ private:
     int emitted_ = 0;
     bool ended_ = false;
     std::vector<float> params_, landmarks_;
+    AvatarFrame avatar_;
 };
 
 }  // namespace mp::synth

@@ -2,10 +2,15 @@
 // bad, without running anything; and --help describing every option.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <functional>
 #include <memory>
 
+#include "cli/avatar_export.hpp"
 #include "cli/command_line.hpp"
 #include "io/atomic_file.hpp"
 #include "test_paths.hpp"
@@ -122,6 +127,8 @@ TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheEncoder) {
     expectRefused("synth m.mpm in.wav", "nothing to write");
     expectRefused("synth m.mpm in.wav --params p.csv --init viterbi", "--init");
     expectRefused("synth m.mpm in.wav --params p.csv --init hmm --stream", "excludes");
+    expectRefused("synth m.mpm in.wav --blendshapes b.txt", "--blendshapes: write OUT.csv (Live Link Face) or OUT.json");
+    EXPECT_EQ(parse("synth m.mpm in.wav --blendshapes B.JSON")->synth.blendshapes, "B.JSON");
     expectRefused("synth m.mpm in.wav --params p.csv --iterations -2", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --iterations 2147483648", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --side-by-side v.mpg", "--output");
@@ -317,4 +324,50 @@ TEST(Cli, HelpDescribesEveryOptionWithItsRuleAndDefault) {
     EXPECT_NE(eval.find("not with --corpus"), std::string::npos) << eval;
     // --help asks for help: parsing stops with CLI::CallForHelp.
     EXPECT_THROW(parse("aam project --help"), CLI::CallForHelp);
+}
+
+// The avatar channels' files: Live Link Face's CSV layout at 60 rows per
+// second (each row the nearest 100 Hz frame), and JSON at the synthesis rate.
+TEST(Cli, AvatarChannelsAreWrittenAsLiveLinkCsvAndJson) {
+    std::vector<mp::synth::AvatarFrame> frames(150);  // 1.5 s at 100 fps
+    for (size_t t = 0; t < frames.size(); ++t) {
+        frames[t].blendshapes[0] = float(t) / 150.0f;  // jawOpen
+        frames[t].visemes[10] = 1.0f;                   // aa
+    }
+    const std::string csv = mp::test::tempPath("channels.csv"), json = mp::test::tempPath("channels.json");
+    mp::cli::writeAvatarChannels(csv, frames, 100.0);
+    std::ifstream in(csv);
+    std::string header, line;
+    std::getline(in, header);
+    EXPECT_EQ(std::count(header.begin(), header.end(), ','), 62);  // Timecode, BlendShapeCount, 61 values
+    EXPECT_EQ(header.rfind("Timecode,BlendShapeCount,EyeBlinkLeft,", 0), 0u);
+    const auto jawColumn = [&] {
+        std::stringstream h(header);
+        std::string name;
+        for (int k = 0; std::getline(h, name, ','); ++k)
+            if (name == "JawOpen") return k;
+        return -1;
+    }();
+    ASSERT_GT(jawColumn, 1);
+    int rows = 0;
+    std::string last;
+    while (std::getline(in, line)) {
+        last = line;
+        std::stringstream r(line);
+        std::string cell;
+        for (int k = 0; k <= jawColumn; ++k) std::getline(r, cell, ',');
+        const size_t nearest = size_t(std::lround(rows / 60.0 * 100.0));
+        EXPECT_NEAR(std::stof(cell), frames[std::min(nearest, frames.size() - 1)].blendshapes[0], 1e-4) << line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, 90);
+    EXPECT_EQ(last.rfind("00:00:01:29.000,61,", 0), 0u);  // the last row's timecode
+
+    mp::cli::writeAvatarChannels(json, frames, 100.0);
+    std::ifstream j(json);
+    const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"blendshapeNames\""), std::string::npos);
+    EXPECT_NE(text.find("\"aa\": 1.0"), std::string::npos);
+    EXPECT_THROW(mp::cli::writeAvatarChannels(mp::test::tempPath("channels.txt"), frames, 100.0), std::invalid_argument);
+    EXPECT_THROW(mp::cli::writeAvatarChannels(csv, {}, 100.0), std::invalid_argument);
 }
