@@ -12,7 +12,8 @@
 // model download, the compiled WebAssembly and the AudioContext
 // (face-resources.mjs).
 // Events: `frame` (detail = { time, index, params, landmarks, variance, level,
-// contextTime, emitted }: time is the start of the frame's audio in seconds
+// contextTime, emitted[, mouthOpen, blendshapes, visemes] }, the avatar
+// channels named by face.avatarChannels: time is the start of the frame's audio in seconds
 // from the start of the source, index counts frames at the synthesiser's rate
 // (face.fps), contextTime is that start and emitted the moment the frame was
 // made, both on the AudioContext clock),

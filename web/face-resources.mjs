@@ -41,7 +41,7 @@ async function readModel(bytes) {
     throw e instanceof FaceError ? e : new FaceError('model', `The face model could not be read: ${e.message}`, e);
   }
   try {
-    return { bytes, appearance: synth.appearance(), info: synth.info, fps: synth.fps };
+    return { bytes, appearance: synth.appearance(), info: synth.info, fps: synth.fps, avatarChannels: synth.avatarChannels };
   } finally {
     synth.dispose();
   }

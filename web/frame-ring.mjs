@@ -6,40 +6,46 @@
 //
 // Layout: Int32 [frames written, then per slot the number of the frame it
 // holds + 1, 0 while being written] | Float64 per slot [the frame's numbers,
-// NUMBERS] | Float32 per slot [params, landmarks].
-const NUMBERS = ['stream', 'index', 'time', 'contextTime', 'emitted', 'variance', 'level', 'costMs'];
+// NUMBERS] | Float32 per slot [the frame's arrays, in the order of `arrays`
+// ({ name: length }, e.g. { params: 30, landmarks: 136 })].
+const NUMBERS = ['stream', 'index', 'time', 'contextTime', 'emitted', 'variance', 'level', 'costMs', 'mouthOpen'];
 const counters = (slots) => 2 * Math.ceil((1 + slots) / 2);  // Int32s, an even number so the Float64s align
 
 export class FrameRing {
   // A new ring, in new shared memory, for `seconds` of frames at `fps`.
-  static create({ seconds, fps, paramCount, landmarkFloats }) {
+  static create({ seconds, fps, arrays }) {
     const slots = Math.ceil(seconds * fps);
-    const bytes = 4 * counters(slots) + 8 * NUMBERS.length * slots + 4 * (paramCount + landmarkFloats) * slots;
-    return new FrameRing({ buffer: new SharedArrayBuffer(bytes), slots, paramCount, landmarkFloats });
+    const floats = Object.values(arrays).reduce((a, b) => a + b, 0);
+    const bytes = 4 * counters(slots) + 8 * NUMBERS.length * slots + 4 * floats * slots;
+    return new FrameRing({ buffer: new SharedArrayBuffer(bytes), slots, arrays });
   }
 
   // `options` as from another ring's `options`: the same memory, seen from here.
   constructor(options) {
-    const { buffer, slots, paramCount, landmarkFloats } = options;
+    const { buffer, slots, arrays } = options;
     this.options = options;
     this.slots = slots;
-    this.paramCount = paramCount;
-    this.landmarkFloats = landmarkFloats;
+    this.arrays = [];  // [name, offset in a slot, length]
+    let offset = 0;
+    for (const [name, length] of Object.entries(arrays)) {
+      this.arrays.push([name, offset, length]);
+      offset += length;
+    }
+    this.floatsPerSlot = offset;
     const numbersAt = 4 * counters(slots);
     this.written = new Int32Array(buffer, 0, 1);
     this.held = new Int32Array(buffer, 4, slots);
     this.numbers = new Float64Array(buffer, numbersAt, NUMBERS.length * slots);
-    this.floats = new Float32Array(buffer, numbersAt + 8 * NUMBERS.length * slots, (paramCount + landmarkFloats) * slots);
+    this.floats = new Float32Array(buffer, numbersAt + 8 * NUMBERS.length * slots, offset * slots);
   }
 
-  // Worklet side: appends `frame` ({ ...NUMBERS, params, landmarks }).
+  // Worklet side: appends `frame` ({ ...NUMBERS, and each array }; a missing number is NaN).
   write(frame) {
     const n = Atomics.load(this.written, 0), slot = n % this.slots;
     Atomics.store(this.held, slot, 0);
-    NUMBERS.forEach((key, i) => { this.numbers[slot * NUMBERS.length + i] = frame[key]; });
-    const at = slot * (this.paramCount + this.landmarkFloats);
-    this.floats.set(frame.params, at);
-    this.floats.set(frame.landmarks, at + this.paramCount);
+    NUMBERS.forEach((key, i) => { this.numbers[slot * NUMBERS.length + i] = frame[key] ?? NaN; });
+    const at = slot * this.floatsPerSlot;
+    for (const [name, offset] of this.arrays) this.floats.set(frame[name], at + offset);
     Atomics.store(this.held, slot, n + 1);
     Atomics.store(this.written, 0, n + 1);
   }
@@ -58,9 +64,8 @@ export class FrameRing {
       if (Atomics.load(this.held, slot) !== n + 1) { lost++; continue; }
       const frame = {};
       NUMBERS.forEach((key, i) => { frame[key] = this.numbers[slot * NUMBERS.length + i]; });
-      const at = slot * (this.paramCount + this.landmarkFloats);
-      frame.params = this.floats.slice(at, at + this.paramCount);
-      frame.landmarks = this.floats.slice(at + this.paramCount, at + this.paramCount + this.landmarkFloats);
+      const at = slot * this.floatsPerSlot;
+      for (const [name, offset, length] of this.arrays) frame[name] = this.floats.slice(at + offset, at + offset + length);
       if (Atomics.load(this.held, slot) !== n + 1) { lost++; continue; }
       frames.push(frame);
     }

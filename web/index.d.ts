@@ -35,6 +35,20 @@ export interface SynthesisResult {
   landmarks: Float32Array;
   /** frames: GP predictive variance of the parameters. */
   variance: Float32Array;
+  /** With avatar channels (Synthesizer.avatarChannels not null): frames values in [0, 1], the inner lips' gap. */
+  mouthOpen?: Float32Array;
+  /** frames x avatarChannels.blendshapes.length ARKit blend shape values in [0, 1], row-major. */
+  blendshapes?: Float32Array;
+  /** frames x avatarChannels.visemes.length viseme weights (each frame's sum to 1), row-major. */
+  visemes?: Float32Array;
+}
+
+/** The avatar channels' names, in the order of the values. */
+export interface AvatarChannelNames {
+  /** ARKit blend shape names (jawOpen, mouthClose, mouthFunnel, ...). */
+  blendshapes: string[];
+  /** The 15 Oculus visemes: sil PP FF TH DD kk CH SS nn RR aa E ih oh ou. */
+  visemes: string[];
 }
 
 export interface StreamFrame {
@@ -47,6 +61,12 @@ export interface StreamFrame {
   /** 2*landmarkCount coordinates in video-frame pixels. */
   landmarks: Float32Array;
   variance: number;
+  /** With avatar channels: the inner lips' gap in [0, 1]. */
+  mouthOpen?: number;
+  /** With avatar channels: blend shape values in [0, 1], named by Synthesizer.avatarChannels.blendshapes. */
+  blendshapes?: Float32Array;
+  /** With avatar channels: viseme weights summing to 1, named by Synthesizer.avatarChannels.visemes. */
+  visemes?: Float32Array;
 }
 
 /** Everything a GPU renderer needs to draw the face; pixel centres are at integer coordinates. */
@@ -103,6 +123,8 @@ export declare class Synthesizer {
   readonly fps: number;
   readonly paramCount: number;
   readonly landmarkCount: number;
+  /** The avatar channels' names, or null if the model has no avatar calibration (it predates them). */
+  readonly avatarChannels: AvatarChannelNames | null;
   /** Provenance metadata of the model (training clips, attribution). */
   readonly info: Record<string, string>;
   /** Offline synthesis of a whole mono recording (8-96 kHz). */

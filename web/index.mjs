@@ -133,6 +133,9 @@ export class Synthesizer {
     this.fps = model.fps;
     this.paramCount = model.paramCount;
     this.landmarkCount = model.landmarkCount;
+    // The avatar channels' names (the core's, in its order), or null if the
+    // model predates avatar calibration.
+    this.avatarChannels = model.hasAvatar() ? core.avatarChannelNames() : null;
   }
 
   #live(what) {
@@ -150,6 +153,8 @@ export class Synthesizer {
    * `{ fps, frames, params, landmarks, variance }`, params frames x paramCount
    * and landmarks frames x 2*landmarkCount (x0, y0, ... in video pixels), row-major;
    * at the synthesiser's fps, or 25 with `init: 'hmm'` or refinement `iterations`.
+   * With avatar channels also `mouthOpen` (frames), `blendshapes` (frames x
+   * avatarChannels.blendshapes.length) and `visemes` (frames x avatarChannels.visemes.length).
    */
   synthesize(pcm, sampleRate, { init = 'bc', iterations = DEFAULT_OFFLINE_ITERATIONS } = {}) {
     const model = this.#live('synthesize');
@@ -158,7 +163,9 @@ export class Synthesizer {
     if (init !== 'bc' && init !== 'hmm') fail(`synthesize: init must be 'bc' or 'hmm', got ${init}`);
     requireInt(iterations, 'synthesize: iterations', MAX_ITERATIONS);
     const r = model.synthesize(pcm, sampleRate, init, iterations);
-    return { fps: r.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
+    const out = { fps: r.fps, frames: r.frames, params: r.params, landmarks: r.landmarks, variance: r.variance };
+    if (r.blendshapes) Object.assign(out, { mouthOpen: r.mouthOpen, blendshapes: r.blendshapes, visemes: r.visemes });
+    return out;
   }
 
   /** A live stream: push audio as it arrives, get each frame once its audio is in. */
@@ -169,7 +176,7 @@ export class Synthesizer {
     const model = this.#live('stream');
     const streams = this.#streams;
     let ref = null;
-    const stream = new SynthStream(this.#core, model, () => streams.delete(ref), this);
+    const stream = new SynthStream(this.#core, model, () => streams.delete(ref), this, this.avatarChannels);
     ref = typeof WeakRef === 'function' ? new WeakRef(stream) : { deref: () => stream };
     streams.add(ref);
     return stream;
@@ -206,9 +213,11 @@ export class SynthStream {
   #failure = '';
   #onDispose;
   #owner;  // the synthesiser, kept alive while this stream is
+  #channels;  // numbers of blend shapes and visemes per frame, or null
 
-  constructor(core, model, onDispose, owner) {
+  constructor(core, model, onDispose, owner, avatarChannels) {
     this.#owner = owner;
+    this.#channels = avatarChannels && { blendshapes: avatarChannels.blendshapes.length, visemes: avatarChannels.visemes.length };
     this.#core = core;
     this.#model = model;
     this.fps = model.fps;
@@ -248,7 +257,7 @@ export class SynthStream {
   // state, so the stream refuses further use.
   #call(run) {
     try {
-      return frames(run(), this.#model.paramCount, this.#model.landmarkCount, this.fps);
+      return frames(run(), this.#model.paramCount, this.#model.landmarkCount, this.fps, this.#channels);
     } catch (e) {
       this.#state = 'failed';
       this.#failure = e.message;
@@ -259,7 +268,8 @@ export class SynthStream {
   /**
    * Feeds a chunk of mono PCM (any length) at `sampleRate`, the same for the
    * whole stream (a change is an Error). Returns the frames it completed:
-   * `[{ index, time, params, landmarks, variance }]`.
+   * `[{ index, time, params, landmarks, variance }]`, with avatar channels
+   * also `mouthOpen`, `blendshapes` and `visemes` (names: the synthesiser's avatarChannels).
    */
   push(chunk, sampleRate) {
     this.#check('push');
@@ -293,7 +303,7 @@ export class SynthStream {
 }
 
 // A core batch (null: no frame) -> one object per frame (views into the batch's arrays).
-function frames(batch, paramCount, landmarkCount, fps) {
+function frames(batch, paramCount, landmarkCount, fps, channels) {
   if (batch === null) return [];
   const out = new Array(batch.count);
   const L = 2 * landmarkCount;
@@ -306,6 +316,12 @@ function frames(batch, paramCount, landmarkCount, fps) {
       landmarks: batch.landmarks.subarray(i * L, (i + 1) * L),
       variance: batch.variance[i],
     };
+    if (channels) {
+      const B = channels.blendshapes, V = channels.visemes;
+      out[i].mouthOpen = batch.mouthOpen[i];
+      out[i].blendshapes = batch.blendshapes.subarray(i * B, (i + 1) * B);
+      out[i].visemes = batch.visemes.subarray(i * V, (i + 1) * V);
+    }
   }
   return out;
 }

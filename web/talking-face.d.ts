@@ -1,5 +1,5 @@
 // Type declarations of web/talking-face.mjs (the package's "./talking-face" export).
-import type { Appearance } from './index.js';
+import type { Appearance, AvatarChannelNames } from './index.js';
 
 export type FaceErrorKind = 'microphone' | 'webgl' | 'model' | 'audio';
 
@@ -33,6 +33,12 @@ export interface FaceFrame {
   contextTime: number;
   /** When the frame was made, on the AudioContext clock, seconds. */
   emitted: number;
+  /** With avatar channels (the model has them; names: avatarChannels): the inner lips' gap in [0, 1]. */
+  mouthOpen?: number;
+  /** With avatar channels: ARKit blend shape values in [0, 1], named by avatarChannels.blendshapes. */
+  blendshapes?: Float32Array;
+  /** With avatar channels: viseme weights summing to 1, named by avatarChannels.visemes. */
+  visemes?: Float32Array;
 }
 
 export type SourceKind = 'microphone' | 'media' | 'buffer';
@@ -90,6 +96,8 @@ export declare class TalkingFace extends EventTarget {
   readonly appearance: Appearance;
   /** The model's provenance metadata (after `ready`). */
   readonly info: Record<string, string>;
+  /** The avatar channels' names (after `ready`), or null if the model has none. */
+  readonly avatarChannels: AvatarChannelNames | null;
   readonly source: FaceSource | null;
   readonly stats: FaceStats;
   /** null until the first source starts the audio. */

@@ -89,8 +89,8 @@ export class TalkingFace extends EventTarget {
   // faces); the audio graph waits for the first source (browsers start an
   // AudioContext only after a user gesture).
   async #load() {
-    const [{ bytes, appearance, info, fps }, wasmModule] = await Promise.all([loadModel(this.options.model), loadWasm()]);
-    Object.assign(this, { modelBytes: bytes, wasmModule, appearance, info, fps });
+    const [{ bytes, appearance, info, fps, avatarChannels }, wasmModule] = await Promise.all([loadModel(this.options.model), loadWasm()]);
+    Object.assign(this, { modelBytes: bytes, wasmModule, appearance, info, fps, avatarChannels });
     try {
       this.renderer = new FaceRenderer(this.canvas, appearance);
     } catch (e) {
@@ -148,7 +148,9 @@ export class TalkingFace extends EventTarget {
       processorOptions: { model, wasmModule, ring: ring?.options },
     });
     if (globalThis.crossOriginIsolated) {
-      const ring = FrameRing.create({ seconds: RING_SECONDS, fps: this.fps, paramCount: a.paramCount, landmarkFloats: 2 * a.pointCount });
+      const arrays = { params: a.paramCount, landmarks: 2 * a.pointCount };
+      if (this.avatarChannels) Object.assign(arrays, { blendshapes: this.avatarChannels.blendshapes.length, visemes: this.avatarChannels.visemes.length });
+      const ring = FrameRing.create({ seconds: RING_SECONDS, fps: this.fps, arrays });
       try {
         return { node: make(ring), ring };
       } catch { /* a browser that cannot send shared memory to the worklet: the port, then */ }
@@ -234,9 +236,9 @@ export class TalkingFace extends EventTarget {
       this.stats.synthMsPerFrame += (f.costMs - this.stats.synthMsPerFrame) * Math.min(1, 1 / this.fps);
       this.#record('delivery', 1000 * (now - f.emitted));
       this.timeline.push({ time: f.contextTime, frame: f });
-      this.dispatchEvent(new CustomEvent('frame', {
-        detail: { time: f.time, index: f.index, params: f.params, landmarks: f.landmarks, variance: f.variance, level: f.level, contextTime: f.contextTime, emitted: f.emitted },
-      }));
+      const detail = { time: f.time, index: f.index, params: f.params, landmarks: f.landmarks, variance: f.variance, level: f.level, contextTime: f.contextTime, emitted: f.emitted };
+      if (f.blendshapes) Object.assign(detail, { mouthOpen: f.mouthOpen, blendshapes: f.blendshapes, visemes: f.visemes });
+      this.dispatchEvent(new CustomEvent('frame', { detail }));
     }
   }
 

@@ -5,7 +5,8 @@
 // otherwise. The worklet scope cannot fetch, so the main thread sends the
 // compiled WebAssembly.Module and the model bytes in processorOptions.
 //
-// A frame: { stream, index, time, contextTime, emitted, variance, level, costMs, params, landmarks }
+// A frame: { stream, index, time, contextTime, emitted, variance, level, costMs, params, landmarks
+//   [, mouthOpen, blendshapes, visemes] } (the avatar channels when the model has them)
 //   stream: the `start` it belongs to; time: start of the frame's audio in
 //   seconds from the start of the stream (index / the synthesiser's fps);
 //   contextTime: the same instant on the AudioContext clock; emitted: the end
@@ -129,16 +130,20 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
     const out = frames.map((f) => {
       const level = this.levels.get(f.index) ?? 0;
       this.levels.delete(f.index);
-      return {
+      const frame = {
         stream: this.streamId, index: f.index, time: f.time, contextTime: this.startTime + f.time, emitted,
         variance: f.variance, level, costMs, params: f.params, landmarks: f.landmarks,
       };
+      if (f.blendshapes) Object.assign(frame, { mouthOpen: f.mouthOpen, blendshapes: f.blendshapes, visemes: f.visemes });
+      return frame;
     });
     if (this.ring) {
       for (const f of out) this.ring.write(f);
     } else {
       // Copies: the views share one batch buffer.
-      for (const f of out) Object.assign(f, { params: f.params.slice(), landmarks: f.landmarks.slice() });
+      for (const f of out) {
+        for (const key of ['params', 'landmarks', 'blendshapes', 'visemes']) if (f[key]) f[key] = f[key].slice();
+      }
       this.port.postMessage({ type: 'frames', frames: out });
     }
     return true;

@@ -140,6 +140,38 @@ private:
     std::vector<float> input_, output_;  // reused so a push allocates nothing once warm
 };
 
+// Avatar channels of a run of frames, flattened: mouthOpen (frames),
+// blendshapes (frames x kBlendshapeCount), visemes (frames x kVisemeCount).
+struct AvatarBatch {
+    std::vector<float> mouthOpen, blendshapes, visemes;
+    void clear() {
+        mouthOpen.clear();
+        blendshapes.clear();
+        visemes.clear();
+    }
+    void add(const mp::synth::AvatarFrame& f) {
+        mouthOpen.push_back(f.mouthOpen);
+        blendshapes.insert(blendshapes.end(), f.blendshapes.begin(), f.blendshapes.end());
+        visemes.insert(visemes.end(), f.visemes.begin(), f.visemes.end());
+    }
+    void setOn(val& out) const {
+        out.set("mouthOpen", float32ArrayCopy(mouthOpen.data(), mouthOpen.size()));
+        out.set("blendshapes", float32ArrayCopy(blendshapes.data(), blendshapes.size()));
+        out.set("visemes", float32ArrayCopy(visemes.data(), visemes.size()));
+    }
+};
+
+// The avatar channels' names, in their order: { blendshapes: [...], visemes: [...] }.
+val avatarChannelNames() {
+    val b = val::array(), v = val::array();
+    for (const char* n : mp::synth::kBlendshapeNames) b.call<void>("push", std::string(n));
+    for (const char* n : mp::synth::kVisemeNames) v.call<void>("push", std::string(n));
+    val out = val::object();
+    out.set("blendshapes", b);
+    out.set("visemes", v);
+    return out;
+}
+
 // A loaded model (.mpm). Streams share ownership, so deleting the JS Model
 // while a stream lives cannot leave the stream pointing at freed memory.
 class Model {
@@ -180,9 +212,16 @@ public:
             out.set("params", float32ArrayCopy(params.data(), size_t(params.size())));
             out.set("landmarks", float32ArrayCopy(landmarks.data(), size_t(landmarks.size())));
             out.set("variance", float32ArrayCopy(r.variance.data(), size_t(r.variance.size())));
+            if (model_->avatar) {
+                AvatarBatch a;
+                for (const auto& f : r.avatar) a.add(f);
+                a.setOn(out);
+            }
             return out;
         });
     }
+
+    bool hasAvatar() const { return model_->avatar.has_value(); }
 
     // Everything a GPU renderer needs to draw the face (see web/index.d.ts, Appearance).
     val appearance() const {
@@ -247,7 +286,7 @@ private:
 // Live synthesis: push() Float32 PCM at the rate given at construction, in
 // chunks of any size; each call returns the frames it completed as one batch
 // { first, count, params: Float32Array(count x P), landmarks: (count x 2L),
-// variance: (count) }, or null if none, so a 128-sample AudioWorklet quantum
+// variance: (count)[, mouthOpen, blendshapes, visemes] }, or null if none, so a 128-sample AudioWorklet quantum
 // costs one call.
 class SynthStream {
 public:
@@ -263,6 +302,7 @@ public:
               params_.insert(params_.end(), f.params, f.params + model_->paramCount());
               landmarks_.insert(landmarks_.end(), f.landmarks, f.landmarks + 2 * model_->landmarkCount());
               variance_.push_back(f.variance);
+              if (f.avatar) avatar_.add(*f.avatar);
           }) {}
 
     ~SynthStream() { stream_.reset(); }  // before the model it refers to
@@ -293,6 +333,7 @@ private:
         params_.clear();
         landmarks_.clear();
         variance_.clear();
+        avatar_.clear();
         first_ = stream_->framesEmitted();
     }
     // null when the call completed no frame (most 128-sample pushes): no
@@ -305,6 +346,7 @@ private:
         out.set("params", float32ArrayCopy(params_.data(), params_.size()));
         out.set("landmarks", float32ArrayCopy(landmarks_.data(), landmarks_.size()));
         out.set("variance", float32ArrayCopy(variance_.data(), variance_.size()));
+        if (!avatar_.mouthOpen.empty()) avatar_.setOn(out);
         return out;
     }
 
@@ -313,6 +355,7 @@ private:
     mp::synth::FrameCallback collect_;
     // Reused so a push allocates nothing once warm.
     std::vector<float> input_, params_, landmarks_, variance_;
+    AvatarBatch avatar_;
     int first_ = 0;
 };
 
@@ -321,6 +364,7 @@ private:
 EMSCRIPTEN_BINDINGS(mouthpiece) {
     emscripten::function("inspectContainer", &inspectContainer);
     emscripten::function("computeMfcc", &computeMfcc);
+    emscripten::function("avatarChannelNames", &avatarChannelNames);
     emscripten::class_<MfccStream>("MfccStream")
         .constructor<std::string, double>()
         .function("push", &MfccStream::push)
@@ -335,6 +379,7 @@ EMSCRIPTEN_BINDINGS(mouthpiece) {
         .property("fps", &Model::fps)
         .function("info", &Model::info)
         .function("synthesize", &Model::synthesize)
+        .function("hasAvatar", &Model::hasAvatar)
         .function("appearance", &Model::appearance)
         .function("textureFromParams", &Model::textureFromParams);
     emscripten::class_<SynthStream>("SynthStream")

@@ -206,3 +206,42 @@ test('a disposed synthesiser and its streams throw clear Errors', async () => {
   assert.throws(() => stream.push(pcm, 16000), /push: the stream has been disposed/);
   own.dispose();  // twice is harmless
 });
+
+test('avatar channels: named once, bounded, the same natively, offline and streamed', () => {
+  const { id } = CLIPS[0];
+  const names = synth.avatarChannels;
+  assert.ok(names, 'the shipped model carries the avatar calibration');
+  assert.equal(names.blendshapes[0], 'jawOpen');
+  assert.deepEqual(names.visemes, ['sil', 'PP', 'FF', 'TH', 'DD', 'kk', 'CH', 'SS', 'nn', 'RR', 'aa', 'E', 'ih', 'oh', 'ou']);
+  const B = names.blendshapes.length, V = names.visemes.length;
+  const out = synth.synthesize(audio[id].samples, audio[id].sampleRate);
+  assert.equal(out.blendshapes.length, out.frames * B);
+  assert.equal(out.visemes.length, out.frames * V);
+  assert.ok(out.blendshapes.every((v) => v >= 0 && v <= 1) && out.mouthOpen.every((v) => v >= 0 && v <= 1));
+  for (let t = 0; t < out.frames; t++) {
+    const sum = out.visemes.subarray(t * V, (t + 1) * V).reduce((a, b) => a + b, 0);
+    assert.ok(Math.abs(sum - 1) < 1e-5, `frame ${t}: visemes sum to ${sum}`);
+  }
+  // The native CLI's JSON (values rounded to 1e-4).
+  const file = path.join(tmp.dir, `${id}-channels.json`);
+  run(nativeBin(), ['synth', modelPath, audio[id].file, '--blendshapes', file]);
+  const native = JSON.parse(readFileSync(file, 'utf8'));
+  assert.deepEqual(native.blendshapeNames, names.blendshapes);
+  assert.equal(native.frames.length, out.frames);
+  let worst = 0;
+  native.frames.forEach((f, t) => {
+    worst = Math.max(worst, Math.abs(f.mouthOpen - out.mouthOpen[t]));
+    names.blendshapes.forEach((n, k) => { worst = Math.max(worst, Math.abs(f.blendshapes[n] - out.blendshapes[t * B + k])); });
+    names.visemes.forEach((n, k) => { worst = Math.max(worst, Math.abs(f.visemes[n] - out.visemes[t * V + k])); });
+  });
+  assert.ok(worst < 1e-3, `native and WASM channels differ by ${worst}`);
+  const stream = synth.stream();
+  const frames = [];
+  for (const chunk of unevenChunks(audio[id].samples)) frames.push(...stream.push(chunk, audio[id].sampleRate));
+  frames.push(...stream.flush());
+  stream.dispose();
+  assert.equal(frames.length, out.frames);
+  const drift = Math.max(...frames.map((f, t) => Math.max(Math.abs(f.mouthOpen - out.mouthOpen[t]),
+    ...Array.from(f.blendshapes, (v, k) => Math.abs(v - out.blendshapes[t * B + k])))));
+  assert.ok(drift < 1e-4, `streamed channels differ from offline by ${drift}`);
+});

@@ -16,9 +16,11 @@ if (el) {
   typed.addEventListener('frame', (e) => {
     const opening: number = mouthOpening(e.detail.landmarks);
     const at: number = e.detail.time + opening;
+    const jaw: number | undefined = e.detail.blendshapes?.[0];  // avatar channels: optional, Float32Array
     // @ts-expect-error: a frame has no such field
-    e.detail.visemes;
+    e.detail.phonemes;
     void at;
+    void jaw;
   });
   typed.addEventListener('error', (e) => {
     e.preventDefault();
@@ -56,6 +58,8 @@ async function offline(pcm: Float32Array): Promise<number> {
   const frames: StreamFrame[] = synth.stream().push(pcm, 16000);
   // @ts-expect-error: init is 'bc' or 'hmm'
   synth.synthesize(pcm, 16000, { init: 'viterbi' });
-  return out.frames + frames.length;
+  const names: string[] = synth.avatarChannels?.visemes ?? [];
+  const weight: number = out.visemes?.[names.indexOf('PP')] ?? 0;
+  return out.frames + frames.length + weight;
 }
 void offline;
