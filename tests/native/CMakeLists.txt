@@ -65,7 +65,8 @@ add_executable(mp_mpi_tests test_mpi_training.cpp)
 target_link_libraries(mp_mpi_tests PRIVATE mp_train GTest::gtest)
 foreach(ranks 1 2)
   add_test(NAME MpiTraining.${ranks}_ranks
-           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe $<TARGET_FILE:mp_mpi_tests>)
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
+                   $<TARGET_FILE:mp_mpi_tests>)
   set_tests_properties(MpiTraining.${ranks}_ranks PROPERTIES TIMEOUT 300
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()

@@ -10,5 +10,5 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # OpenMPI refu
 echo "$(nproc) cores"
 "$bin" "$@"
 for ranks in 1 2 4; do
-  mpirun -np "$ranks" --oversubscribe "$bin" "$@" | tail -n +2
+  mpirun -np "$ranks" --oversubscribe --bind-to none "$bin" "$@" | tail -n +2
 done
