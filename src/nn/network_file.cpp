@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "io/checked.hpp"
 #include "io/container.hpp"
 #include "nn/network.hpp"
 
@@ -54,58 +55,28 @@ void flatten(const std::vector<Layer>& layers, std::vector<int32_t>& rows) {
     }
 }
 
-struct Reader {
-    const io::Container& c;
-    std::string prefix;
-
-    [[noreturn]] void fail(const std::string& what) const {
-        throw io::FormatError("network '" + prefix + "': " + what);
+// Rows [begin, end) of the layer table as a list of layers.
+std::vector<Layer> layersOf(const io::Fields& f, const std::vector<int32_t>& t, long begin, long end, int depth) {
+    if (depth > limits::kMaxDepth) f.fail("layers", "nest residual layers too deep");
+    std::vector<Layer> out;
+    for (long r = begin; r < end;) {
+        const int32_t* row = &t[size_t(r) * kLayerFields];
+        const long bodyRows = row[5];
+        const std::string which = "row " + std::to_string(r);
+        if (bodyRows < 0 || bodyRows > end - r - 1)
+            f.fail("layers", which + ": its body of " + std::to_string(bodyRows) + " rows runs past its parent");
+        Layer l;
+        l.kind = LayerKind(row[0]);
+        l.in = row[1], l.out = row[2], l.kernel = row[3], l.dilation = row[4];
+        if (l.kind == LayerKind::Residual)
+            l.body = layersOf(f, t, r + 1, r + 1 + bodyRows, depth + 1);
+        else if (bodyRows != 0)
+            f.fail("layers", which + ": only a residual layer has a body");
+        out.push_back(std::move(l));
+        r += 1 + bodyRows;
     }
-
-    int metaInt(const std::string& key, int lo, int hi) const {
-        const double v = c.metaNumber(prefix + key);
-        if (!(v >= lo && v <= hi) || v != std::floor(v))
-            fail(key + " is " + c.meta(prefix + key) + ", must be an integer in [" + std::to_string(lo) + ", " +
-                 std::to_string(hi) + "]");
-        return int(v);
-    }
-
-    // Rows [begin, end) of the layer table as a list of layers.
-    std::vector<Layer> layers(const std::vector<int32_t>& t, long begin, long end, int depth) const {
-        if (depth > limits::kMaxDepth) fail("layers: residual layers nest too deep");
-        std::vector<Layer> out;
-        for (long r = begin; r < end;) {
-            const int32_t* f = &t[size_t(r) * kLayerFields];
-            const long bodyRows = f[5];
-            const std::string row = "layers row " + std::to_string(r);
-            if (bodyRows < 0 || bodyRows > end - r - 1)
-                fail(row + ": its body of " + std::to_string(bodyRows) + " rows runs past its parent");
-            Layer l;
-            l.kind = LayerKind(f[0]);
-            l.in = f[1], l.out = f[2], l.kernel = f[3], l.dilation = f[4];
-            if (l.kind == LayerKind::Residual)
-                l.body = layers(t, r + 1, r + 1 + bodyRows, depth + 1);
-            else if (bodyRows != 0)
-                fail(row + ": only a residual layer has a body");
-            out.push_back(std::move(l));
-            r += 1 + bodyRows;
-        }
-        return out;
-    }
-
-    const io::Array& shaped(const std::string& name, io::DType dtype, const std::vector<uint64_t>& shape) const {
-        if (!c.has(prefix + name)) fail("array " + name + " is missing");
-        const io::Array& a = c.array(prefix + name);
-        if (a.dtype != dtype)
-            fail(name + " is " + io::dtypeName(a.dtype) + ", expected " + io::dtypeName(dtype));
-        if (a.shape != shape) {
-            std::string want;
-            for (uint64_t d : shape) want += (want.empty() ? "" : " x ") + std::to_string(d);
-            fail(name + " has the wrong shape for its layer (expected " + want + ")");
-        }
-        return a;
-    }
-};
+    return out;
+}
 
 }  // namespace
 
@@ -148,40 +119,40 @@ void Network::save(io::Container& c, const std::string& prefix, WeightFormat for
 }
 
 Network Network::load(const io::Container& c, const std::string& prefix) {
-    const Reader rd{c, prefix};
-    if (!c.hasMeta(prefix + "nn_version")) throw io::FormatError("no network under '" + prefix + "' in this file");
-    const int version = rd.metaInt("nn_version", 1, std::numeric_limits<int>::max());
+    const io::Fields f(c, prefix);
+    if (!f.hasMeta("nn_version")) throw io::FormatError("no network under '" + prefix + "' in this file");
+    const int64_t version = f.integer("nn_version", 1, std::numeric_limits<int32_t>::max());
     if (version > kVersion)
-        rd.fail("version " + std::to_string(version) + " is newer than this build reads (" +
-                std::to_string(kVersion) + ")");
+        f.fail("nn_version", "is " + std::to_string(version) + ", newer than this build reads (" +
+                                 std::to_string(kVersion) + ")");
     Spec spec;
-    spec.inputs = rd.metaInt("inputs", 1, limits::kMaxWidth);
-    spec.future = rd.metaInt("future", 0, limits::kMaxFuture);
-    const std::string format = c.meta(prefix + "weights");
-    if (format != "f32" && format != "f16") rd.fail("weights is '" + format + "', expected f32 or f16");
+    spec.inputs = int(f.integer("inputs", 1, limits::kMaxWidth));
+    spec.future = int(f.integer("future", 0, limits::kMaxFuture));
+    const std::string& format = f.text("weights");
+    if (format != "f32" && format != "f16") f.fail("weights", "is '" + format + "', expected f32 or f16");
     const bool half = format == "f16";
 
-    if (!c.has(prefix + "layers")) rd.fail("array layers is missing");
-    const io::Array& table = c.array(prefix + "layers");
-    if (table.dtype != io::DType::I32 || table.shape.size() != 2 || table.shape[1] != kLayerFields ||
-        table.shape[0] < 1 || table.shape[0] > uint64_t(limits::kMaxLayers))
-        rd.fail("layers must be i32 [L, " + std::to_string(kLayerFields) + "] with 1 <= L <= " +
-                std::to_string(limits::kMaxLayers));
-    const std::vector<int32_t> t = c.ints(prefix + "layers");
-    spec.layers = rd.layers(t, 0, long(table.shape[0]), 0);
+    const std::vector<int32_t> t =
+        f.ints("layers", io::Extent::between(1, limits::kMaxLayers), {kLayerFields},
+               std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max());
+    spec.layers = layersOf(f, t, 0, long(t.size() / kLayerFields), 0);
     Network net;
     try {
         net = Network(std::move(spec));
     } catch (const std::invalid_argument& e) {
-        rd.fail(e.what());
+        f.fail("layers", e.what());
     }
 
     for (int i = 0; i < net.convCount(); ++i) {
         const Layer& l = net.convLayers_[size_t(i)];
         const std::string name = "conv" + std::to_string(i);
-        const io::Array& a = rd.shaped(name + "/w", half ? io::DType::I16 : io::DType::F32,
-                                       {uint64_t(l.out), uint64_t(l.in), uint64_t(l.kernel)});
-        const io::Array& b = rd.shaped(name + "/b", io::DType::F32, {uint64_t(l.out)});
+        using io::Extent;
+        const io::Array& a = f.array(name + "/w", {Extent::exactly(l.out, "the layer's outputs"),
+                                                   Extent::exactly(l.in, "the layer's inputs"),
+                                                   Extent::exactly(l.kernel, "the layer's kernel")});
+        const io::DType want = half ? io::DType::I16 : io::DType::F32;
+        if (a.dtype != want)
+            f.fail(name + "/w", std::string("has dtype ") + io::dtypeName(a.dtype) + ", expected " + io::dtypeName(want));
         Eigen::MatrixXf& w = net.convs_[size_t(i)].weights;
         size_t k = 0;
         for (int o = 0; o < l.out; ++o)
@@ -197,10 +168,8 @@ Network Network::load(const io::Container& c, const std::string& prefix) {
                     }
                     w(o, j * l.in + ch) = v;
                 }
-        Eigen::VectorXf& bias = net.convs_[size_t(i)].bias;
-        std::memcpy(bias.data(), b.bytes.data(), b.bytes.size());
-        if (!w.allFinite()) rd.fail(name + "/w has a NaN or infinite weight");
-        if (!bias.allFinite()) rd.fail(name + "/b has a NaN or infinite bias");
+        if (!w.allFinite()) f.fail(name + "/w", "has a NaN or infinite weight");
+        net.convs_[size_t(i)].bias = f.vector(name + "/b", Extent::exactly(l.out, "the layer's outputs"));
     }
     return net;
 }

@@ -306,27 +306,27 @@ TEST(NnFile, BadFilesAreRefusedNamingTheField) {
     };
     EXPECT_TRUE(has(refusal([](auto&) {}), "(loaded)"));
     EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/nn_version", "2"); }), "newer"));
-    EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/inputs", "3.5"); }), "inputs is 3.5"));
+    EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/inputs", "3.5"); }), "'e/inputs' is 3.5: it must be a whole number"));
     EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/inputs", "5"); }), "layer 0: in is 4"));
-    EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/weights", "f8"); }), "weights is 'f8'"));
+    EXPECT_TRUE(has(refusal([](auto& c) { c.setMeta("e/weights", "f8"); }), "'e/weights' is 'f8', expected f32 or f16"));
     // Rows: 0 conv 4->6, 1 residual (body 2), 2 conv 6->6 k3, 3 relu, 4 residual, 5 conv, 6 relu, 7 conv 6->2.
     EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 2, 2, 7); }), "keep the width"));
     EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 2, 1, 1 << 30); }), "in is 1073741824"));
-    EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 1, 5, 40); }), "layers row 1: its body of 40 rows"));
-    EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 0, 5, 1); }), "layers row 0: only a residual"));
+    EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 1, 5, 40); }), "'e/layers' row 1: its body of 40 rows"));
+    EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 0, 5, 1); }), "'e/layers' row 0: only a residual"));
     EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 3, 0, 99); }), "unknown kind 99"));
     EXPECT_TRUE(has(refusal([&](auto& c) { layers(c, 5, 4, -3); }), "dilation is -3"));
-    EXPECT_TRUE(has(refusal([](auto& c) { c.putInts("e/layers", {1, 4, 6, 1, 1}); }), "layers must be i32 [L, 6]"));
+    EXPECT_TRUE(has(refusal([](auto& c) { c.putInts("e/layers", {1, 4, 6, 1, 1}); }), "'e/layers' is 5: expected a 2-D array"));
     EXPECT_TRUE(has(refusal([](auto& c) { c.putMatrix("e/conv1/w", Eigen::MatrixXf::Zero(6, 18)); }),
-                    "conv1/w has the wrong shape"));
-    EXPECT_TRUE(has(refusal([](auto& c) { c.putInts("e/conv2/b", {1, 2}); }), "conv2/b is i32, expected f32"));
+                    "'e/conv1/w' is 6 x 18: expected a 3-D array"));
+    EXPECT_TRUE(has(refusal([](auto& c) { c.putInts("e/conv2/b", {1, 2, 3, 4, 5, 6}); }), "'e/conv2/b' has dtype i32, expected f32"));
     EXPECT_TRUE(has(refusal([](auto& c) {
                         mp::io::Array a = c.array("e/conv3/w");
                         const float nan = std::nanf("");
                         std::memcpy(a.bytes.data() + 4, &nan, 4);
                         c.put("e/conv3/w", a);
                     }),
-                    "conv3/w has a NaN"));
+                    "'e/conv3/w' has a NaN"));
     mp::io::Container empty("test");
     EXPECT_NE(mp::test::errorOf([&] { Network::load(empty, "e/"); }).find("no network under 'e/'"),
               std::string::npos);
