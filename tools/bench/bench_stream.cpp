@@ -15,8 +15,12 @@
 //   once (a second pass; its first pass is "stream", every clip a cold start
 //   of about 3 s): the gap between them is the live normaliser's warm-up cost.
 //   With --baselines the last set also gets a per-clip table of the stream
-//   against the audio-energy baseline.
+//   against the audio-energy baseline. With a model that has avatar channels,
+//   each set also gets their agreement: every channel of the stream's face
+//   against the same channel of the tracked face (correlation per clip,
+//   averaged), beside how much the tracked channel moves.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
@@ -62,7 +66,8 @@ double sd(const Eigen::VectorXd& x) { return std::sqrt((x.array() - x.mean()).sq
 
 Row score(const std::string& name, const std::vector<eval::EvalSequence>& seqs,
           const std::vector<Eigen::MatrixXd>& predicted, const aam::AamModel& aam) {
-    Row row{name};
+    Row row;
+    row.name = name;
     std::vector<Eigen::MatrixXd> p, t;
     std::vector<double> corr, spread;
     double lmdSum = 0, lmdFrames = 0;
@@ -197,6 +202,51 @@ void printRows(const EvalSet& set, const std::vector<Row>& rows) {
     std::fflush(stdout);
 }
 
+// Avatar channels of the stream's predicted faces against the tracked faces'.
+void printChannelAgreement(const synth::Model& model, const EvalSet& set) {
+    if (!model.avatar) return;
+    constexpr int K = 1 + synth::kBlendshapeCount;  // mouthOpen, then the blend shapes
+    std::vector<std::vector<double>> corr(K);
+    std::vector<double> activity(K, 0.0);
+    int clips = 0;
+    for (size_t i = 0; i < set.clips.size(); ++i) {
+        double seconds = 0;
+        long frames = 0;
+        const Eigen::MatrixXd p = streamed(model, set.clips[i].audio.front(), set.seqs[i].visual.rows(), false, seconds, frames);
+        std::vector<std::array<double, K>> predicted, tracked;
+        for (Eigen::Index t = 0; t < p.rows(); ++t) {
+            if (!set.seqs[i].usable[size_t(t)]) continue;
+            const Eigen::VectorXf lm = model.aam.shapeFromParams(p.row(t).transpose().cast<float>());
+            const Eigen::VectorXf real = set.seqs[i].landmarks.row(t).transpose().cast<float>();
+            const synth::AvatarFrame a = synth::avatarFrame(*model.avatar, lm.data()), b = synth::avatarFrame(*model.avatar, real.data());
+            std::array<double, K> x{}, y{};
+            x[0] = a.mouthOpen, y[0] = b.mouthOpen;
+            for (int k = 0; k < synth::kBlendshapeCount; ++k) x[size_t(k) + 1] = a.blendshapes[size_t(k)], y[size_t(k) + 1] = b.blendshapes[size_t(k)];
+            predicted.push_back(x);
+            tracked.push_back(y);
+        }
+        if (predicted.size() < 3) continue;
+        ++clips;
+        for (int k = 0; k < K; ++k) {
+            Eigen::VectorXd x(predicted.size()), y(predicted.size());
+            for (size_t t = 0; t < predicted.size(); ++t) x[long(t)] = predicted[t][size_t(k)], y[long(t)] = tracked[t][size_t(k)];
+            activity[size_t(k)] += sd(y);
+            const double r = eval::pearson(x, y);
+            if (std::isfinite(r)) corr[size_t(k)].push_back(r);
+        }
+    }
+    std::printf("\n%s: avatar channels of the stream against the tracked face's (%d clips)\n", set.label.c_str(), clips);
+    std::printf("%-22s %10s %12s\n", "channel", "mean_corr", "tracked_sd");
+    for (int k = 0; k < K; ++k) {
+        double sum = 0;
+        for (double r : corr[size_t(k)]) sum += r;
+        std::printf("%-22s %10.3f %12.3f\n", k == 0 ? "mouthOpen" : synth::kBlendshapeNames[size_t(k) - 1],
+                    corr[size_t(k)].empty() ? std::nan("") : sum / double(corr[size_t(k)].size()),
+                    activity[size_t(k)] / std::max(1, clips));
+    }
+    std::fflush(stdout);
+}
+
 const Row& rowNamed(const std::vector<Row>& rows, const std::string& name) {
     for (const auto& r : rows)
         if (r.name == name) return r;
@@ -270,6 +320,7 @@ int main(int argc, char** argv) {
         for (const auto& set : sets) {
             rows.push_back(modelRows(model, set));
             printRows(set, rows.back());
+            printChannelAgreement(model, set);
         }
 
         if (withBaselines) {
