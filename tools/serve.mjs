@@ -1,5 +1,7 @@
 #!/usr/bin/env node
-// Static server for the browser demo: the repository's web/ and models/, and
+// Static server for the browser demo: the repository's web/ and models/, the
+// two parts of three.js the avatar page imports (node_modules/three/build/ and
+// node_modules/three/examples/jsm/; nothing else under node_modules/), and
 // the GRID sample sentences transcoded on request (Chromium cannot play their
 // MPEG-1) to WebM in a cache outside the repository. Every response carries
 // the headers that make the pages cross-origin isolated (COOP same-origin,
@@ -19,8 +21,8 @@
 //                                   directory, mode 0700, under ~/.cache)
 //
 // Hostile requests: only GET and HEAD (405 otherwise); only regular files
-// whose real path (symlinks resolved) lies inside web/, models/ or the WASM
-// build; a clip id is transcoded only if its video exists, at most
+// whose real path (symlinks resolved) lies inside web/, models/, the WASM
+// build or one of the two three.js roots; a clip id is transcoded only if its video exists, at most
 // MAX_TRANSCODES at once (503 past a short queue); a 500 says only "server
 // error" (the details go to the server's log).
 //
@@ -50,6 +52,9 @@ const TYPES = {
   '.js': 'text/javascript; charset=utf-8', '.wasm': 'application/wasm', '.json': 'application/json',
   '.webm': 'video/webm', '.png': 'image/png', '.svg': 'image/svg+xml', '.txt': 'text/plain; charset=utf-8',
 };
+
+// The only parts of node_modules/ served, at /node_modules/<root>.
+const THREE_ROOTS = ['three/build/', 'three/examples/jsm/'];
 
 const httpError = (status, message) => Object.assign(new Error(message), { status });
 
@@ -229,6 +234,11 @@ export function startServer({ port = 8080, host = '127.0.0.1', model = process.e
         await sendFile(req, res, await grid.webm(path.basename(p, '.webm')));
       } else if (p.startsWith('/web/dist/')) {
         await sendFile(req, res, await fileInside(distDir, p.slice('/web/dist/'.length)));
+      } else if (p.startsWith('/node_modules/')) {
+        const rel = p.slice('/node_modules/'.length);
+        const served = THREE_ROOTS.find((r) => rel.startsWith(r));
+        if (!served) throw httpError(404, 'not found');
+        await sendFile(req, res, await fileInside(path.join(root, 'node_modules', served), rel.slice(served.length)));
       } else {
         const [, top, rest] = /^\/(web|models)\/(.*)$/.exec(p) ?? [];
         if (!top) throw httpError(404, 'not found');
@@ -254,5 +264,5 @@ export function startServer({ port = 8080, host = '127.0.0.1', model = process.e
 
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
   const { url } = await startServer({ port: Number(process.env.PORT ?? 8080), host: process.env.HOST ?? '127.0.0.1' });
-  console.log(`mouthpiece demo at ${url}/web/demo/  (embed example: ${url}/web/demo/embed.html, latency: ${url}/web/demo/latency.html)`);
+  console.log(`mouthpiece demo at ${url}/web/demo/  (embed example: ${url}/web/demo/embed.html, latency: ${url}/web/demo/latency.html, 3D avatar: ${url}/web/demo/avatar.html)`);
 }

@@ -1,5 +1,6 @@
 // The demo server (tools/serve.mjs) under hostile requests: symlinks planted
-// in its roots and in its cache, path traversal, many bad clip ids at once,
+// in its roots and in its cache, path traversal, node_modules/ beyond the two
+// three.js roots, many bad clip ids at once,
 // real ones past the transcode bound, other methods, and a failing ffmpeg
 // whose details must stay in the server's log.
 import assert from 'node:assert/strict';
@@ -32,6 +33,14 @@ function makeRoot() {
   symlinkSync('../outside', path.join(root, 'web', 'up'));
   symlinkSync('/etc/passwd', path.join(root, 'web', 'dist', 'mouthpiece.wasm'));
   symlinkSync('ok.txt', path.join(root, 'web', 'alias.txt'));  // inside the root: fine
+  // Of node_modules/, only three.js's build/ and examples/jsm/ are served.
+  for (const d of ['three/build', 'three/examples/jsm/loaders', 'playwright-core']) mkdirSync(path.join(root, 'node_modules', d), { recursive: true });
+  writeFileSync(path.join(root, 'node_modules', 'three', 'build', 'three.module.js'), 'export const REVISION = "test";');
+  writeFileSync(path.join(root, 'node_modules', 'three', 'examples', 'jsm', 'loaders', 'GLTFLoader.js'), 'export class GLTFLoader {}');
+  writeFileSync(path.join(root, 'node_modules', 'three', 'package.json'), '{"name": "three"}');
+  writeFileSync(path.join(root, 'node_modules', 'playwright-core', 'package.json'), '{"name": "playwright-core"}');
+  symlinkSync('/etc/passwd', path.join(root, 'node_modules', 'three', 'build', 'passwd.js'));
+  symlinkSync('../../playwright-core', path.join(root, 'node_modules', 'three', 'build', 'up'));
 }
 
 async function get(p, init) {
@@ -73,6 +82,21 @@ test('path traversal, encoded or not, stays inside the roots', async () => {
     const r = await get(p);
     assert.ok(r.status === 404 || r.status === 400, `${p}: ${r.status}`);
     assert.ok(!r.text.includes(SECRET), p);
+  }
+});
+
+test('of node_modules/ only three/build/ and three/examples/jsm/ are served', async () => {
+  const module = await get('/node_modules/three/build/three.module.js');
+  assert.equal(module.status, 200);
+  assert.match(module.headers.get('content-type'), /^text\/javascript/);
+  assert.equal((await get('/node_modules/three/examples/jsm/loaders/GLTFLoader.js')).text, 'export class GLTFLoader {}');
+  for (const p of ['/node_modules/playwright-core/package.json', '/node_modules/three/package.json', '/node_modules/three/',
+                   '/node_modules/three/build/passwd.js', '/node_modules/three/build/up/package.json',
+                   '/node_modules/three/build/..%2f..%2fplaywright-core/package.json', '/node_modules/three/build/%2e%2e/package.json',
+                   '/node_modules/three%2fbuild%2f..%2fpackage.json', '/node_modules/three/examples/jsm/..%2f..%2fpackage.json']) {
+    const r = await get(p);
+    assert.ok(r.status === 404 || r.status === 400, `${p}: ${r.status}`);
+    assert.ok(!r.text.includes(SECRET) && !r.text.includes('"name"'), p);
   }
 });
 
