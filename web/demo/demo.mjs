@@ -2,6 +2,7 @@
 // sentences driving one <mouthpiece-face>, with a live plot and timing figures.
 import '../element.mjs';
 import { mouthOpening } from '../face-metrics.mjs';
+import { acceptFiles, listSamples, speechPlayer } from './sources.mjs';
 
 const $ = (id) => document.getElementById(id);
 const face = $('face');
@@ -23,12 +24,10 @@ face.addEventListener('error', (e) => {
 
 // --- sources -----------------------------------------------------------------
 // Files and sample sentences play through one <audio> player (pause, seek and
-// progress from its controls). Each choice replaces the player's source, which
-// cancels whatever was still loading, so an earlier, slower choice can never
-// start over a later one.
+// progress from its controls; sources.mjs), the real video of a sentence beside the face.
 
 const player = $('player');
-const status = $('status');
+const speech = speechPlayer(() => face.face, player, $('status'), showBanner);
 
 function stopAll() {
   face.stop();
@@ -46,50 +45,21 @@ micButton.onclick = async () => {
 };
 
 $('stop').onclick = () => {
-  stopAll();
-  player.currentTime = 0;
-  status.textContent = `Stopped: ${player.dataset.label}`;
+  video.pause();
+  speech.stop();
 };
-
-const playing = () => face.face.source?.node?.mediaElement === player;
 
 // Plays `url` (labelled `label`); with `withVideo`, the same file's picture
 // beside the face, shown once it has a frame to show.
-async function play(url, label, { withVideo }) {
+function play(url, label, { withVideo }) {
   hideBanner();
-  stopAll();
-  if (player.src.startsWith('blob:')) URL.revokeObjectURL(player.src);
+  video.pause();
   $('real').hidden = true;
   if (withVideo) video.src = url;
   else video.removeAttribute('src');
-  player.dataset.label = label;
-  player.src = url;
   $('player-box').hidden = false;
-  try {
-    await face.attachMediaElement(player);
-    await player.play();
-  } catch (e) {
-    if (e.name !== 'AbortError') showBanner(`${label} could not be played: ${e.message}`);  // AbortError: replaced by a later choice
-  }
+  return speech.play(url, label);
 }
-
-player.addEventListener('loadstart', () => { status.textContent = `Loading ${player.dataset.label}…`; });
-player.addEventListener('waiting', () => { status.textContent = `Loading ${player.dataset.label}…`; });
-player.addEventListener('playing', () => { status.textContent = `Playing ${player.dataset.label}`; });
-player.addEventListener('error', () => {
-  if (!player.getAttribute('src')) return;
-  status.textContent = '';
-  showBanner(`${player.dataset.label} could not be played (${player.error?.message || 'the browser cannot decode it'}).`);
-});
-// Played again from its controls after a stop: the face listens again.
-player.addEventListener('play', () => {
-  if (!playing()) face.attachMediaElement(player).catch(() => { /* shown by the error event */ });
-});
-// The face goes back to rest once the end has been heard (the sound is delayed).
-player.addEventListener('ended', () => {
-  status.textContent = `Played ${player.dataset.label}`;
-  setTimeout(() => { if (player.ended && playing()) face.stop(); }, face.face.latency?.soundDelayMs ?? 0);
-});
 
 // The real video plays muted beside the face and follows the player, as much
 // later as the sound is delayed, so picture, sound and synthesised face line up.
@@ -111,43 +81,7 @@ player.addEventListener('playing', () => {
 player.addEventListener('pause', () => later(() => video.pause()));
 player.addEventListener('seeking', () => later(() => { video.currentTime = player.currentTime; }));
 
-const playFile = (file) => play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false });
-$('file').onchange = (e) => e.target.files[0] && playFile(e.target.files[0]);
-const drop = $('drop');
-drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
-drop.addEventListener('dragleave', () => drop.classList.remove('over'));
-drop.addEventListener('drop', (e) => {
-  e.preventDefault();
-  drop.classList.remove('over');
-  const file = e.dataTransfer.files[0];
-  if (file) playFile(file);
-});
-
-// A GRID sentence as it reads: "bin blue at f two now" -> "Bin blue at F two now".
-const sentence = (words) => words.replace(/\b[a-z]\b/g, (c) => c.toUpperCase()).replace(/^./, (c) => c.toUpperCase());
-
-async function listSamples() {
-  const list = $('samples');
-  try {
-    const response = await fetch('/api/samples');
-    if (!response.ok) throw new Error(`HTTP ${response.status}`);
-    const samples = (await response.json()).slice(0, 6);
-    list.replaceChildren(...samples.map(({ id, words }) => {
-      const item = document.createElement('li');
-      const button = document.createElement('button');
-      const label = `“${sentence(words || id)}”`;
-      button.textContent = label;
-      button.title = `GRID clip ${id}`;
-      button.dataset.id = id;
-      button.onclick = () => play(`/grid/${id}.webm`, label, { withVideo: true });
-      item.append(button);
-      return item;
-    }));
-    if (!samples.length) list.innerHTML = '<li>no GRID clips found on the server</li>';
-  } catch (e) {
-    list.innerHTML = `<li>the sample list could not be loaded (${e.message})</li>`;
-  }
-}
+acceptFiles($('drop'), $('file'), (file) => play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false }));
 
 // --- plot and figures --------------------------------------------------------
 
@@ -224,7 +158,7 @@ function showFigures() {
   micButton.textContent = source?.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 }
 setInterval(showFigures, 500);
-listSamples();
+listSamples($('samples'), (url, label) => play(url, label, { withVideo: true }));
 
 if (new URLSearchParams(location.search).get('autostart') === 'mic') {
   face.face.ready.then(() => face.attachMicrophone()).catch(() => { /* shown by the error event */ });
