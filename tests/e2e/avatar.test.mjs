@@ -1,0 +1,136 @@
+// The 3D avatar page (web/demo/avatar.html) in headless Chromium, with a model
+// that has avatar channels ($MOUTHPIECE_MODEL, as helpers' modelFile() reads
+// it): a sample sentence must move the procedural head's jaw (its jawOpen
+// influence, read through window.__avatar, ranges widely and stays in
+// [0, 1]) with no console errors; a glTF avatar (the procedural head
+// exported by three's GLTFExporter, its target names capitalised) must be
+// driven the same way; an avatar URL that does not load must be reported on
+// the page while the procedural head keeps working. A model without avatar
+// channels (one older than their calibration) must instead get the page's
+// plain message, and the other tests are skipped.
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { after, before, test } from 'node:test';
+
+import { createSynthesizer } from '../../web/index.mjs';
+import { artifact, collectErrors, launch, modelFile, serve } from './helpers.mjs';
+
+const MIN_JAW_RANGE = 0.2;  // of jawOpen over a sentence: a mouth that visibly opens and closes
+
+let server, browser, hasChannels;
+before(async () => {
+  const synth = await createSynthesizer({ model: readFileSync(modelFile()) });
+  hasChannels = Boolean(synth.avatarChannels);
+  synth.dispose();
+  server = await serve();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function openAvatarPage(query = '') {
+  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const errors = collectErrors(page);
+  await page.goto(`${server.url}/web/demo/avatar.html${query}`);
+  await page.locator('#samples button').first().waitFor();
+  await page.waitForFunction(() => 'jawOpen' in (window.__avatar?.influences() ?? {}), null, { timeout: 30000 });
+  return { page, errors };
+}
+
+// Plays the first sample sentence; the head's jawOpen influence sampled every 50 ms until it has been heard.
+async function speakSample(page, screenshot) {
+  await page.evaluate(() => {
+    window.__jaw = [];
+    window.__sampler = setInterval(() => window.__jaw.push(window.__avatar.influences().jawOpen), 50);
+  });
+  await page.locator('#samples button').first().click();
+  await page.waitForFunction(() => document.getElementById('player').currentTime > 1, null, { timeout: 30000 });
+  if (screenshot) await page.screenshot({ path: artifact(screenshot) });
+  await page.waitForFunction(() => document.getElementById('player').ended, null, { timeout: 30000 });
+  return page.evaluate(() => {
+    clearInterval(window.__sampler);
+    return window.__jaw;
+  });
+}
+
+// True (and the test skipped) when the model has no avatar channels to drive the head.
+function skippedWithoutChannels(t) {
+  if (!hasChannels) t.skip(`${modelFile()} has no avatar channels`);
+  return !hasChannels;
+}
+
+test('a model without avatar channels gets a plain message', async (t) => {
+  if (hasChannels) return t.skip(`${modelFile()} has avatar channels`);
+  const page = await browser.newPage();
+  const errors = collectErrors(page);
+  await page.goto(`${server.url}/web/demo/avatar.html`);
+  await page.locator('#avatar-note').waitFor({ state: 'visible', timeout: 30000 });
+  assert.match(await page.locator('#avatar-note').textContent(), /no avatar channels/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a sample sentence opens and closes the 3D head\'s jaw', async (t) => {
+  if (skippedWithoutChannels(t)) return;
+  const { page, errors } = await openAvatarPage();
+  assert.equal(await page.evaluate(() => window.__avatar.source()), 'procedural');
+  assert.equal(await page.locator('#avatar-note').isHidden(), true, 'no message for the procedural head');
+  await page.screenshot({ path: artifact('avatar-idle.png') });
+  const jaw = await speakSample(page, 'avatar.png');
+  const range = Math.max(...jaw) - Math.min(...jaw);
+  assert.ok(jaw.length > 20, `${jaw.length} samples`);
+  assert.ok(jaw.every((v) => v >= 0 && v <= 1), `jawOpen within [0, 1]: ${Math.min(...jaw)}..${Math.max(...jaw)}`);
+  assert.ok(range > MIN_JAW_RANGE, `jawOpen ranged ${range.toFixed(2)} over the sentence (more than ${MIN_JAW_RANGE} wanted)`);
+  assert.notEqual(await page.locator('#viseme').textContent(), '', 'the live figures show a viseme');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// The procedural head as a .glb, its morph targets named JawOpen, MouthClose, ... (exporters vary in case).
+async function exportedHead(page) {
+  const bytes = await page.evaluate(async () => {
+    const { createProceduralHead } = await import('/web/demo/procedural-head.mjs');
+    const { GLTFExporter } = await import('three/addons/exporters/GLTFExporter.js');
+    const head = createProceduralHead();
+    head.traverse((o) => {
+      if (o.morphTargetDictionary) {
+        o.morphTargetDictionary = Object.fromEntries(Object.entries(o.morphTargetDictionary).map(([name, i]) => [name[0].toUpperCase() + name.slice(1), i]));
+      }
+    });
+    return Array.from(new Uint8Array(await new GLTFExporter().parseAsync(head, { binary: true })));
+  });
+  return Buffer.from(bytes);
+}
+
+test('a glTF avatar with ARKit-named morph targets is driven like the procedural head', async (t) => {
+  if (skippedWithoutChannels(t)) return;
+  const { page: exporter } = await openAvatarPage();
+  const glb = await exportedHead(exporter);
+  await exporter.close();
+
+  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const errors = collectErrors(page);
+  await page.route((url) => url.pathname === '/test-avatar.glb', (route) => route.fulfill({ body: glb, contentType: 'model/gltf-binary' }));
+  await page.goto(`${server.url}/web/demo/avatar.html?avatar=/test-avatar.glb`);
+  await page.waitForFunction(() => window.__avatar?.source() === '/test-avatar.glb', null, { timeout: 30000 });
+  assert.match(await page.locator('#avatar-note').textContent(), /Showing \/test-avatar\.glb: 18 of the 18 channels/);
+  const jaw = await speakSample(page, 'avatar-gltf.png');
+  assert.ok(Math.max(...jaw) - Math.min(...jaw) > MIN_JAW_RANGE, `the glTF head's jaw ranged ${Math.max(...jaw) - Math.min(...jaw)}`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('an avatar URL that does not load is reported and the procedural head still speaks', async (t) => {
+  if (skippedWithoutChannels(t)) return;
+  const { page, errors } = await openAvatarPage('?avatar=/does-not-exist.glb');
+  await page.locator('#avatar-note').waitFor({ state: 'visible' });
+  assert.match(await page.locator('#avatar-note').textContent(), /\/does-not-exist\.glb could not be loaded.*procedural head/);
+  assert.equal(await page.evaluate(() => window.__avatar.source()), 'procedural');
+  const jaw = await speakSample(page);
+  assert.ok(Math.max(...jaw) - Math.min(...jaw) > MIN_JAW_RANGE, 'the procedural head moved');
+  // The failed fetch of the avatar is the only console error.
+  assert.ok(errors.every((e) => /404|Not Found/i.test(e)), errors.join('\n'));
+  await page.close();
+});
