@@ -37,7 +37,7 @@ function surfaceZ(x, y) {
 
 // --- the mouth -----------------------------------------------------------------
 
-const MOUTH = { y: -0.5, halfWidth: 0.2, outerMargin: 0.025, upper: 0.062, lower: 0.082, gap: 0.003 };
+const MOUTH = { y: -0.5, halfWidth: 0.2, outerMargin: 0.025, upper: 0.062, lower: 0.082, gap: 0.001 };
 const JAW_DROP = 0.2;
 // How far in front of the skin the layers of the mouth lie (interior, teeth, the lips' inner edge).
 const LAYER = { interior: 0.004, tongue: 0.006, teeth: 0.009, lips: 0.014 };
