@@ -34,7 +34,11 @@ namespace mp::train {
 struct TrainOptions {
     // Encoder.
     int channels = 128, blocks = 5, kernel = 3;
-    int future = 2;             // frames (10 ms each) of look-ahead
+    // Frames (10 ms each) of look-ahead. 0: each 10 ms of look-ahead bought
+    // about 0.004 mouth correlation on held-out voices (models/README.md) but
+    // costs 10 ms of live latency, and only 0 keeps the face within 80 ms of a
+    // live voice (95th percentile, bench_latency).
+    int future = 0;
     double dropout = 0.1, weightDecay = 1e-4, learningRate = 2e-3;
     int epochs = 60, batchSize = 16;  // 60: validation loss 0.592 against 0.618 at 30 (models/README.md)
     std::vector<double> vtlpWarps = {0.80, 0.85, 0.90, 0.95, 1.0, 1.05, 1.10, 1.15, 1.20, 1.25};  // drawn uniformly

@@ -67,7 +67,7 @@ TEST(Cli, TrainFillsTheTrainingOptions) {
 
     const auto c = parse(
         "train c.corpus --aam a.aam --output=m.mpm --clips list.txt --first 5 --latent 4 --approx dtc --inducing 50 "
-        "--dyn-inducing 20 --channels 32 --blocks 3 --future 0 --epochs 4 --dropout 0.2 --vtln --iterations 7 "
+        "--dyn-inducing 20 --channels 32 --blocks 3 --future 3 --epochs 4 --dropout 0.2 --vtln --iterations 7 "
         "--hmm-states 30 --seed 9 --threads 1 --voices-dir tts --voices v.txt --voice-fraction 0.25 --no-dynamics");
     const mp::train::TrainOptions& t = c->train.training;
     const mp::gp::SgplvmConfig& g = t.sgplvm;
@@ -82,7 +82,7 @@ TEST(Cli, TrainFillsTheTrainingOptions) {
     EXPECT_EQ(g.dynamicsInducing, 20);
     EXPECT_EQ(t.channels, 32);
     EXPECT_EQ(t.blocks, 3);
-    EXPECT_EQ(t.future, 0);
+    EXPECT_EQ(t.future, 3);
     EXPECT_EQ(t.epochs, 4);
     EXPECT_DOUBLE_EQ(t.dropout, 0.2);
     EXPECT_TRUE(t.vtln);
