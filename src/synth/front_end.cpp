@@ -105,16 +105,11 @@ Eigen::MatrixXf frontEndFeatures(const FrontEndConfig& config, const float* pcm,
     return toMatrix(flat, fe.dim());
 }
 
-Eigen::MatrixXf normalizeRaw(const Eigen::MatrixXf& raw, const audio::RunningCmvnParams& cmvn,
-                             const Eigen::MatrixXf* warmUp) {
+Eigen::MatrixXf normalizeRaw(const Eigen::MatrixXf& raw, const audio::RunningCmvnParams& cmvn) {
     audio::RunningCmvn norm(cmvn);
-    if (norm.dim() != raw.cols() || (warmUp && warmUp->cols() != raw.cols()))
+    if (norm.dim() != raw.cols())
         throw std::invalid_argument("normaliser has " + std::to_string(norm.dim()) + " coefficients, features " +
                                     std::to_string(raw.cols()));
-    if (warmUp) {
-        RowMajor before = *warmUp;
-        for (Eigen::Index t = 0; t < before.rows(); ++t) norm.apply(before.row(t).data());
-    }
     RowMajor rows = raw;
     for (Eigen::Index t = 0; t < rows.rows(); ++t) norm.apply(rows.row(t).data());
     return rows;

@@ -60,9 +60,7 @@ private:
 Eigen::MatrixXf frontEndFeatures(const FrontEndConfig& config, const float* pcm, size_t n, double inputRate);
 
 // Raw log-mel frames (e.g. at a training warp) normalised as FrontEnd does
-// without VTLN: one running CMVN from the prior through the clip, or, given
-// `warmUp` frames, through them first (a stream that has already heard them).
-Eigen::MatrixXf normalizeRaw(const Eigen::MatrixXf& raw, const audio::RunningCmvnParams& cmvn,
-                             const Eigen::MatrixXf* warmUp = nullptr);
+// without VTLN: one running CMVN from the prior through the clip.
+Eigen::MatrixXf normalizeRaw(const Eigen::MatrixXf& raw, const audio::RunningCmvnParams& cmvn);
 
 }  // namespace mp::synth

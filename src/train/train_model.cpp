@@ -43,11 +43,6 @@ audio::RunningCmvnParams cmvnPriorOf(const std::vector<Eigen::MatrixXf>& own) {
 // Every clip's tracks as normalised front-end frames: [clip][track][warp].
 using Features = std::vector<std::vector<std::vector<nn::Frames>>>;
 
-// A live stream meets its normaliser both cold (the first seconds, the prior
-// dominating) and warm (adapted to the voice); training on cold starts only
-// cost 0.03 mouth correlation on grid-multi once the stream was warm
-// (bench_stream's stream-warm). So every second clip is normalised as if the
-// same voice had just said the clip before it.
 Features normalisedFeatures(const std::vector<TrainingClip>& clips, const std::vector<double>& warps,
                             const audio::RunningCmvnParams& cmvn,
                             const std::vector<std::vector<std::vector<Eigen::MatrixXf>>>& raw) {
@@ -55,8 +50,7 @@ Features normalisedFeatures(const std::vector<TrainingClip>& clips, const std::v
     for (size_t c = 0; c < clips.size(); ++c) {
         f[c].resize(raw[c].size());
         for (size_t s = 0; s < raw[c].size(); ++s)
-            for (size_t w = 0; w < warps.size(); ++w)
-                f[c][s].push_back(synth::normalizeRaw(raw[c][s][w], cmvn, c % 2 ? &raw[c - 1][s][w] : nullptr));
+            for (size_t w = 0; w < warps.size(); ++w) f[c][s].push_back(synth::normalizeRaw(raw[c][s][w], cmvn));
     }
     return f;
 }

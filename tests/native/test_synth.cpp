@@ -81,23 +81,6 @@ TEST(Synth, OfflineGivesOneFramePerFrontEndFrame) {
         }
 }
 
-// Training normalises every second clip as a stream that heard the clip before
-// it: that must be what the live front end computes over both clips in a row.
-TEST(Synth, ANormaliserWarmedUpIsTheStreamThatHeardTheAudioBefore) {
-    const Model& m = shippedModel();
-    const auto& a = heldOutAudio();
-    const mp::media::AudioData b = mp::test::gridAudio("bbil4p");
-    const Eigen::MatrixXf rawA = mp::audio::computeMfcc(a.samples.data(), a.samples.size(), a.sampleRate, m.front.fbank);
-    const Eigen::MatrixXf rawB = mp::audio::computeMfcc(b.samples.data(), b.samples.size(), b.sampleRate, m.front.fbank);
-    Eigen::MatrixXf both(rawA.rows() + rawB.rows(), rawA.cols());
-    both << rawA, rawB;
-    const Eigen::MatrixXf inARow = mp::synth::normalizeRaw(both, m.front.cmvn).bottomRows(rawB.rows());
-    const Eigen::MatrixXf warm = mp::synth::normalizeRaw(rawB, m.front.cmvn, &rawA);
-    const Eigen::MatrixXf cold = mp::synth::normalizeRaw(rawB, m.front.cmvn);
-    EXPECT_LT((warm - inARow).cwiseAbs().maxCoeff(), 1e-5f);
-    EXPECT_GT((warm - cold).cwiseAbs().maxCoeff(), 0.1f);  // the warm-up matters
-}
-
 TEST(Synth, RefinementAndViterbiWorkAtTheVideoRate) {
     const auto& a = heldOutAudio();
     const Model& model = shippedModel();
