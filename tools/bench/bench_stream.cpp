@@ -14,8 +14,8 @@
 //   "stream-warm" is the stream whose normaliser has already heard the clip
 //   once (a second pass; its first pass is "stream", every clip a cold start
 //   of about 3 s): the gap between them is the live normaliser's warm-up cost.
-//   With --baselines the last set also gets a per-clip table of the stream
-//   against the audio-energy baseline. With a model that has avatar channels,
+//   The last set also gets a per-clip table of the stream against the
+//   audio-energy baseline (trained even without --baselines). With a model that has avatar channels,
 //   each set also gets their agreement: every channel of the stream's face
 //   against the same channel of the tracked face (correlation per clip,
 //   averaged), beside how much the tracked channel moves.
@@ -323,33 +323,35 @@ int main(int argc, char** argv) {
             printChannelAgreement(model, set);
         }
 
-        if (withBaselines) {
-            const auto trained = model.info.find("training_clips");
-            if (trained == model.info.end()) throw std::runtime_error("the model names no training clips");
-            std::fprintf(stderr, "training the baselines on the model's %zu training clips...\n",
-                         splitTrimmed(trained->second, ',').size());
-            const auto trainClips = train::loadTrainingClips(corpus, splitTrimmed(trained->second, ','), {});
-            std::vector<Eigen::MatrixXd> audio, visual;
-            for (const auto& c : trainClips) {
-                const auto s = experiment::evalSequenceOf(c, model.front, model.aam);
-                audio.push_back(s.audio);
-                visual.push_back(s.visual);
-            }
-            auto methods = experiment::comparisonBaselines(1, model.frameRates(), 10);
-            for (const char* name : {"mean", "energy", "ridge", "knn", "voice-puppetry", "mlp", "tcn"}) {
-                eval::AudioToVisual& m = *methods.at(name);
-                const double t0 = now();
-                m.train(audio, visual);
-                std::fprintf(stderr, "  %s trained in %.0f s\n", name, now() - t0);
-                for (size_t k = 0; k < sets.size(); ++k) {
-                    std::vector<Eigen::MatrixXd> predicted;
-                    for (const auto& s : sets[k].seqs) predicted.push_back(m.predict(s.audio));
-                    rows[k].push_back(score(name, sets[k].seqs, predicted, model.aam));
-                }
-            }
-            for (size_t k = 0; k < sets.size(); ++k) printRows(sets[k], rows[k]);
-            printAgainstEnergy(sets.back(), rows.back());
+        // The comparison's methods, trained once on the model's training clips and scored on every set;
+        // without --baselines only the energy envelope, for the per-clip table.
+        const auto trained = model.info.find("training_clips");
+        if (trained == model.info.end()) throw std::runtime_error("the model names no training clips");
+        std::fprintf(stderr, "training the baselines on the model's %zu training clips...\n",
+                     splitTrimmed(trained->second, ',').size());
+        const auto trainClips = train::loadTrainingClips(corpus, splitTrimmed(trained->second, ','), {});
+        std::vector<Eigen::MatrixXd> audio, visual;
+        for (const auto& c : trainClips) {
+            const auto s = experiment::evalSequenceOf(c, model.front, model.aam);
+            audio.push_back(s.audio);
+            visual.push_back(s.visual);
         }
+        auto methods = experiment::comparisonBaselines(1, model.frameRates(), 10);
+        std::vector<const char*> names = {"energy"};
+        if (withBaselines) names = {"mean", "energy", "ridge", "knn", "voice-puppetry", "mlp", "tcn"};
+        for (const char* name : names) {
+            eval::AudioToVisual& m = *methods.at(name);
+            const double t0 = now();
+            m.train(audio, visual);
+            std::fprintf(stderr, "  %s trained in %.0f s\n", name, now() - t0);
+            for (size_t k = 0; k < sets.size(); ++k) {
+                std::vector<Eigen::MatrixXd> predicted;
+                for (const auto& s : sets[k].seqs) predicted.push_back(m.predict(s.audio));
+                rows[k].push_back(score(name, sets[k].seqs, predicted, model.aam));
+            }
+        }
+        for (size_t k = 0; k < sets.size(); ++k) printRows(sets[k], rows[k]);
+        printAgainstEnergy(sets.back(), rows.back());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_stream: %s\n", e.what());
         return 1;
