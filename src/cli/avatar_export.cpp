@@ -92,9 +92,14 @@ std::string channelsJson(const std::vector<synth::AvatarFrame>& frames, double f
 
 }  // namespace
 
+bool isAvatarChannelsPath(const std::string& path) {
+    const std::string ext = extensionOf(path);
+    return ext == "csv" || ext == "json";
+}
+
 void writeAvatarChannels(const std::string& path, const std::vector<synth::AvatarFrame>& frames, double fps) {
     const std::string ext = extensionOf(path);
-    if (ext != "csv" && ext != "json")
+    if (!isAvatarChannelsPath(path))
         throw std::invalid_argument(path + ": the blend shapes are written as .csv (Live Link Face) or .json");
     if (frames.empty()) throw std::invalid_argument("no frames to write");
     io::writeFileAtomic(path, ext == "csv" ? liveLinkCsv(frames, fps) : channelsJson(frames, fps));

@@ -17,6 +17,9 @@
 
 namespace mp::cli {
 
+// True for a path writeAvatarChannels writes (.csv or .json, any case).
+bool isAvatarChannelsPath(const std::string& path);
+
 void writeAvatarChannels(const std::string& path, const std::vector<synth::AvatarFrame>& frames, double fps);
 
 }  // namespace mp::cli

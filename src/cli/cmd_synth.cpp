@@ -1,7 +1,5 @@
 #include "cli/cmd_synth.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -95,12 +93,7 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
         if (args.video.empty() && args.paramsCsv.empty() && args.landmarksCsv.empty() && args.blendshapes.empty())
             throw CLI::ValidationError("nothing to write: give -o OUT.mp4, --params, --landmarks and/or --blendshapes");
         const std::string& b = args.blendshapes;
-        auto endsWith = [&b](const char* e) {
-            const std::string s = e;
-            return b.size() >= s.size() && std::equal(s.rbegin(), s.rend(), b.rbegin(),
-                                                      [](char x, char y) { return x == std::tolower(static_cast<unsigned char>(y)); });
-        };
-        if (!b.empty() && !endsWith(".csv") && !endsWith(".json"))
+        if (!b.empty() && !isAvatarChannelsPath(b))
             throw CLI::ValidationError("--blendshapes: write OUT.csv (Live Link Face) or OUT.json, got '" + b + "'");
     });
 }
