@@ -10,6 +10,7 @@ APT_PACKAGES=(
   libeigen3-dev libkissfft-dev libstb-dev libgtest-dev libsndfile1-dev
   libdlib-dev libdlib-data ffmpeg nlohmann-json3-dev libcli11-dev libtorch-dev
   libopenmpi-dev openmpi-bin
+  pocketsphinx-en-us
   emscripten chromium
   clang libclang-rt-14-dev
 )
