@@ -5,4 +5,5 @@ target_sources(mp_core PRIVATE
   hmm.cpp
   kmeans.cpp
   significance.cpp
+  softmax_regression.cpp
 )
