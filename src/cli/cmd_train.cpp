@@ -11,6 +11,7 @@
 #include "host/progress.hpp"
 #include "train/ranked_sgplvm.hpp"
 #include "train/training_clips.hpp"
+#include "train/viseme_labels.hpp"
 
 namespace mp::cli {
 
@@ -39,6 +40,16 @@ void defineTrain(CLI::App& app, TrainArgs& args) {
     app.add_option("--voices", args.voicesFile, "train on the voices this file gives the role 'train'")
         ->type_name("FILE")
         ->needs(dir);
+    CLI::Option* alignments =
+        app.add_option("--alignments", args.alignmentsDir,
+                       "word alignments of the clips (DIR/ID.align, GRID's): the avatar channels, whose visemes "
+                       "are learned from them (without: a model without avatar channels)")
+            ->type_name("DIR");
+    args.dictionary = train::kDebianCmuDictionary;
+    app.add_option("--dictionary", args.dictionary, "pronouncing dictionary for the alignments' words (CMU format)")
+        ->type_name("FILE")
+        ->needs(alignments)
+        ->capture_default_str();
     app.add_option("--voice-fraction", t.voiceFraction, "share of training copies spoken by a voice")
         ->type_name("F")
         ->check(CLI::Range(0.0, 1.0));
@@ -97,8 +108,11 @@ int train(const TrainArgs& args, const distributed::MpiWorld* world) {
 
     std::fprintf(stderr, "reading %zu clips with %zu text-to-speech voices\n", ids.size(), voices.voices.size());
     Progress reading("reading clips", ids.size());
-    const auto clips = train::loadTrainingClips(corpus, ids, voices, [&] { reading.advance(); });
+    auto clips = train::loadTrainingClips(corpus, ids, voices, [&] { reading.advance(); });
     reading.finish();
+    if (!args.alignmentsDir.empty())
+        train::labelVisemes(clips, args.alignmentsDir, train::Pronunciations::load(args.dictionary),
+                            synth::Model::kVideoFps);
 
     train::TrainProgress progress;
     progress.stage = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };

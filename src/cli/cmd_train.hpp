@@ -16,6 +16,8 @@ struct TrainArgs {
     std::string approx = gp::approxName(gp::SgplvmConfig{}.approx);
     std::string voicesDir;           // text-to-speech voices of the clips (tools/tts_voices.py)
     std::string voicesFile;          // which of them to train on: the "train" voices listed there
+    std::string alignmentsDir;       // word alignments of the clips (ID.align): the avatar channels' visemes
+    std::string dictionary;          // the pronouncing dictionary for them
     train::TrainOptions training;    // the rest of the settings, defaults as the library's
 };
 

@@ -6,6 +6,7 @@
 
 #include "io/checked.hpp"
 #include "io/container.hpp"
+#include "stats/softmax_regression.hpp"
 
 namespace mp::synth {
 
@@ -78,15 +79,24 @@ float clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
 }  // namespace
 
-AvatarCalibration AvatarCalibration::fromTracked(const std::vector<Eigen::MatrixXf>& landmarks) {
+AvatarCalibration AvatarCalibration::fromTracked(const std::vector<Eigen::MatrixXf>& landmarks,
+                                                 const std::vector<std::vector<int>>& visemes) {
+    if (visemes.size() != landmarks.size()) throw std::invalid_argument("avatar calibration: one viseme track per clip");
     std::vector<Measures> frames;
-    for (const auto& clip : landmarks) {
+    std::vector<int> labels;
+    for (size_t i = 0; i < landmarks.size(); ++i) {
+        const Eigen::MatrixXf& clip = landmarks[i];
         if (clip.cols() != 136) throw std::invalid_argument("avatar calibration: expected 68 landmarks per frame");
+        if (Eigen::Index(visemes[i].size()) != clip.rows())
+            throw std::invalid_argument("avatar calibration: clip " + std::to_string(i) + " has " +
+                                        std::to_string(visemes[i].size()) + " viseme labels for " +
+                                        std::to_string(clip.rows()) + " frames");
         Eigen::Matrix<float, 1, 136> row;
         for (Eigen::Index t = 0; t < clip.rows(); ++t) {
             if (!clip.row(t).allFinite()) continue;
             row = clip.row(t);
             frames.push_back(mouthMeasures(row.data()));
+            labels.push_back(visemes[i][size_t(t)]);
         }
     }
     if (frames.size() < 50)
@@ -109,6 +119,9 @@ AvatarCalibration AvatarCalibration::fromTracked(const std::vector<Eigen::Matrix
         c.low[k] = quantile(all, 0.01);
         c.high[k] = quantile(all, 0.99);
     }
+    Eigen::Matrix<float, Eigen::Dynamic, kVisemeInputs, Eigen::RowMajor> inputs(Eigen::Index(frames.size()), kVisemeInputs);
+    for (size_t t = 0; t < frames.size(); ++t) visemeInputs(c, frames[t], inputs.row(Eigen::Index(t)).data());
+    c.visemeWeights = stats::fitSoftmax(inputs, labels, kVisemeCount);
     return c;
 }
 
@@ -116,14 +129,27 @@ void AvatarCalibration::save(io::Container& c, const std::string& prefix) const 
     c.putVector(prefix + "rest", rest);
     c.putVector(prefix + "low", low);
     c.putVector(prefix + "high", high);
+    c.putMatrix(prefix + "viseme_weights", visemeWeights);
 }
 
 AvatarCalibration AvatarCalibration::load(const io::Container& c, const std::string& prefix) {
     const io::Fields f(c, prefix);
     const auto n = io::Extent::exactly(kMeasureCount, "one per mouth measure");
-    AvatarCalibration a{f.vector("rest", n), f.vector("low", n), f.vector("high", n)};
+    AvatarCalibration a{f.vector("rest", n), f.vector("low", n), f.vector("high", n),
+                        f.matrix("viseme_weights", io::Extent::exactly(kVisemeCount, "one per viseme"),
+                                 io::Extent::exactly(kVisemeInputs + 1, "the viseme inputs and a bias"))};
     if ((a.low.array() > a.high.array()).any()) f.fail("low", "exceeds avatar/high");
     return a;
+}
+
+void visemeInputs(const AvatarCalibration& cal, const Measures& m, float* out) {
+    // Beyond 3 of the speaker's ranges from rest a measure is a tracking
+    // failure, not a mouth shape: clamped, it cannot dominate the fit.
+    for (int k = 0; k < kMeasureCount; ++k) {
+        const float z = std::clamp((m[size_t(k)] - cal.rest[k]) / std::max(cal.high[k] - cal.low[k], 1e-6f), -3.0f, 3.0f);
+        out[k] = z;
+        out[kMeasureCount + k] = z * z;
+    }
 }
 
 AvatarFrame avatarFrame(const AvatarCalibration& cal, const float* landmarks) {
@@ -160,26 +186,19 @@ AvatarFrame avatarFrame(const AvatarCalibration& cal, const float* landmarks) {
          down(kLowerThickness),
          down(kUpperThickness)};
 
-    // Visemes: nearness to each one's prototype in (jaw, opening, rounding, spreading, pressing).
-    static constexpr float kPrototype[kVisemeCount][5] = {
-        {0.0f, 0.0f, 0.0f, 0.0f, 0.0f},  {0.1f, 0.0f, 0.0f, 0.0f, 1.0f},  {0.15f, 0.1f, 0.0f, 0.2f, 0.4f},
-        {0.2f, 0.2f, 0.0f, 0.2f, 0.0f},  {0.3f, 0.25f, 0.0f, 0.3f, 0.0f}, {0.35f, 0.3f, 0.0f, 0.2f, 0.0f},
-        {0.25f, 0.2f, 0.5f, 0.0f, 0.0f}, {0.15f, 0.1f, 0.0f, 0.5f, 0.0f}, {0.25f, 0.2f, 0.0f, 0.2f, 0.1f},
-        {0.25f, 0.2f, 0.4f, 0.0f, 0.0f}, {1.0f, 1.0f, 0.0f, 0.2f, 0.0f},  {0.5f, 0.5f, 0.0f, 0.6f, 0.0f},
-        {0.3f, 0.3f, 0.0f, 0.5f, 0.0f},  {0.6f, 0.6f, 0.6f, 0.0f, 0.0f},  {0.3f, 0.2f, 1.0f, 0.0f, 0.0f}};
-    constexpr float kTemperature = 0.05f;  // squared distance at which a weight falls by e
-    // The lips' gap is what the eye reads first; the chin's landmark is the
-    // noisiest of the five (its channel correlates 0.48 with the lips' gap on
-    // a held-out tracked clip).
-    static constexpr float kWeight[5] = {0.25f, 4.0f, 1.0f, 1.0f, 1.0f};
-    const float shape[5] = {jaw, open, std::max(b[2], b[3]), 0.5f * (b[8] + b[9]),
-                            std::max(b[1], 0.5f * (b[14] + b[15]))};
-    std::array<float, kVisemeCount> d{};
-    for (int v = 0; v < kVisemeCount; ++v)
-        for (int k = 0; k < 5; ++k) d[size_t(v)] += kWeight[k] * (shape[k] - kPrototype[v][k]) * (shape[k] - kPrototype[v][k]);
-    const float nearest = *std::min_element(d.begin(), d.end());
+    // Visemes: the regression's probabilities.
+    float x[kVisemeInputs];
+    visemeInputs(cal, m, x);
+    const auto& W = cal.visemeWeights;
+    float top = -INFINITY;
+    for (int v = 0; v < kVisemeCount; ++v) {
+        float score = W(v, kVisemeInputs);
+        for (int k = 0; k < kVisemeInputs; ++k) score += W(v, k) * x[k];
+        a.visemes[size_t(v)] = score;
+        top = std::max(top, score);
+    }
     float total = 0;
-    for (int v = 0; v < kVisemeCount; ++v) total += a.visemes[size_t(v)] = std::exp((nearest - d[size_t(v)]) / kTemperature);
+    for (float& w : a.visemes) total += w = std::exp(w - top);
     for (float& w : a.visemes) w /= total;
     return a;
 }

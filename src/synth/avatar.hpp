@@ -11,12 +11,13 @@
 // centres' distance from the nose), mapped through the training speaker's
 // tracked range: 0 at the speaker's rest (the median over frames with the
 // lips closed), 1 at their 99th (or, for measures that shrink, 1st)
-// percentile in speech; stored in the model (avatar/). The visemes are the
-// mouth shape's nearness to a prototype shape of each viseme in five of the
-// channels (jaw, opening, rounding, spreading, pressing; the opening weighing
-// most): lip shape only, so
-// visemes that differ inside the mouth (DD, kk, nn, TH, SS) are told apart
-// only as far as their lips differ.
+// percentile in speech; stored in the model (avatar/). The visemes are a
+// multinomial logistic regression on the measures (each relative to the
+// speaker's rest and range, and its square), learned from the speaker's
+// tracked faces labelled by viseme (train/viseme_labels.hpp: word alignments
+// and a pronouncing dictionary): lip shape only, so visemes that differ
+// inside the mouth (DD, kk, nn, TH, SS) are told apart only as far as their
+// lips differ.
 #include <array>
 #include <string>
 #include <vector>
@@ -40,12 +41,18 @@ using Measures = std::array<float, kMeasureCount>;
 // Throws std::invalid_argument if the eye corners coincide (not a face).
 Measures mouthMeasures(const float* landmarks);  // 136 floats: x0, y0, x1, ...
 
+// The viseme regression's inputs per frame.
+constexpr int kVisemeInputs = 2 * kMeasureCount;
+
 struct AvatarCalibration {
     Eigen::VectorXf rest, low, high;  // per measure: rest, 1st and 99th percentile
+    Eigen::MatrixXf visemeWeights;    // kVisemeCount x (kVisemeInputs + 1), the last column the biases
 
-    // From tracked faces (frames x 136; rows with NaN skipped). Throws
-    // std::invalid_argument with fewer than 50 usable frames (2 s).
-    static AvatarCalibration fromTracked(const std::vector<Eigen::MatrixXf>& landmarks);
+    // From tracked faces (frames x 136; rows with NaN skipped) and a viseme
+    // label per frame (-1: none). Throws std::invalid_argument with fewer than
+    // 50 usable frames (2 s), or labels that do not match the frames.
+    static AvatarCalibration fromTracked(const std::vector<Eigen::MatrixXf>& landmarks,
+                                         const std::vector<std::vector<int>>& visemes);
     void save(io::Container& c, const std::string& prefix) const;
     static AvatarCalibration load(const io::Container& c, const std::string& prefix);  // io::FormatError if bad
 };
@@ -55,6 +62,9 @@ struct AvatarFrame {
     std::array<float, kBlendshapeCount> blendshapes{};
     std::array<float, kVisemeCount> visemes{};
 };
+
+// The viseme regression's inputs of one frame's measures.
+void visemeInputs(const AvatarCalibration& calibration, const Measures& m, float* out);
 
 // Does not allocate.
 AvatarFrame avatarFrame(const AvatarCalibration& calibration, const float* landmarks);

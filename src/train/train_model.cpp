@@ -285,11 +285,20 @@ synth::Model trainModel(const std::vector<TrainingClip>& clips, const aam::AamMo
     say("articulation gain " + std::to_string(model.gain[0]) + " (predicted/true mouth-opening spread " +
         std::to_string(ratio) + " on " + std::to_string(ratios.size()) + " held-out clips)");
 
-    // 5. The avatar channels' ranges: the speaker's tracked faces.
-    if (model.landmarkCount() == 68) {
+    // 5. The avatar channels: their ranges and the visemes' regression from the speaker's tracked faces,
+    //    when the clips have viseme labels.
+    const bool labelled = std::any_of(clips.begin(), clips.end(), [](const TrainingClip& c) { return !c.visemes.empty(); });
+    if (model.landmarkCount() == 68 && labelled) {
         std::vector<Eigen::MatrixXf> tracked;
-        for (const auto& c : clips) tracked.push_back(c.landmarks);
-        model.avatar = synth::AvatarCalibration::fromTracked(tracked);
+        std::vector<std::vector<int>> visemes;
+        for (const auto& c : clips) {
+            tracked.push_back(c.landmarks);
+            visemes.push_back(c.visemes.empty() ? std::vector<int>(size_t(c.landmarks.rows()), -1) : c.visemes);
+        }
+        say("avatar channels: ranges and visemes from the tracked faces");
+        model.avatar = synth::AvatarCalibration::fromTracked(tracked, visemes);
+    } else {
+        say("no avatar channels: " + std::string(labelled ? "the AAM has no 68 landmarks" : "the clips have no viseme labels"));
     }
 
     std::string ids;

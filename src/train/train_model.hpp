@@ -19,8 +19,9 @@
 //  4. the articulation gain: the factor that makes the predicted mouth open
 //     as far as the speaker's on the validation clips (predictions regress to
 //     the mean);
-//  5. the avatar channels' calibration (synth/avatar.hpp) from the speaker's
-//     tracked faces.
+//  5. when the clips carry viseme labels (train/viseme_labels.hpp), the
+//     avatar channels (synth/avatar.hpp): their ranges and the visemes'
+//     regression from the speaker's tracked faces.
 #include <functional>
 #include <string>
 #include <vector>

@@ -25,6 +25,7 @@ struct TrainingClip {
     std::vector<AudioTrack> audio;  // [0]: the speaker's own recording, then one per voice
     Eigen::MatrixXf aam;            // video frames x P; rows of unusable frames are NaN
     Eigen::MatrixXf landmarks;      // video frames x 136, tracked
+    std::vector<int> visemes;       // per video frame (train/viseme_labels.hpp); empty: not labelled
 };
 
 struct VoiceSources {

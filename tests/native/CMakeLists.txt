@@ -38,10 +38,12 @@ add_executable(mp_tests
   test_synth.cpp
   test_synth_frame_rates.cpp
   test_synth_avatar.cpp
+  test_train_viseme_labels.cpp
+  test_stats_softmax.cpp
   test_common.cpp
   test_hostile.cpp
 )
-target_link_libraries(mp_tests PRIVATE mp_experiment mp_fuzz_lib GTest::gtest_main)
+target_link_libraries(mp_tests PRIVATE mp_experiment mp_train mp_fuzz_lib GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
 # and the committed fixtures through MOUTHPIECE_FIXTURES.
 target_compile_definitions(mp_tests PRIVATE

@@ -2,9 +2,15 @@
 // the evaluation's mouth opening, every channel stays in [0, 1] and the
 // visemes sum to 1 on a held-out clip's tracked face, open and closed mouths
 // get open and closed visemes, the channels of the shipped model's synthesis
-// follow the ones of the speaker's real face, and the calibration survives a
-// model file's round trip and is validated on load.
+// follow the ones of the speaker's real face, the shipped model's visemes
+// name the held-out face's labelled visemes more often than the majority
+// class does, and the calibration survives a model file's round trip and is
+// validated on load. The viseme labels (train/viseme_labels.hpp) from GRID's
+// word alignments and CMU's dictionary.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
 
 #include "audio_test_util.hpp"
 #include "eval/metrics.hpp"
@@ -13,6 +19,7 @@
 #include "synth/avatar.hpp"
 #include "synth/synthesizer.hpp"
 #include "test_paths.hpp"
+#include "train/viseme_labels.hpp"
 
 using namespace mp;
 using synth::AvatarFrame;
@@ -21,9 +28,20 @@ namespace {
 
 Eigen::MatrixXf tracked(const std::string& id) { return io::readLandmarksCsv(test::fixture("aam/" + id + ".csv")); }
 
+const train::Pronunciations& dictionary() {
+    static const auto d = train::Pronunciations::load(train::kDebianCmuDictionary);
+    return d;
+}
+
+std::vector<int> labels(const std::string& id, long frames) {
+    return train::visemeLabels(train::readWordAlignment(test::sharedDir() + "/data/grid-s1/align/" + id + ".align"),
+                               dictionary(), frames, 25.0);
+}
+
 // From a training clip's tracked face (bbaf2n is in models/splits/train.txt).
 const synth::AvatarCalibration& calibration() {
-    static const auto c = synth::AvatarCalibration::fromTracked({tracked("bbaf2n")});
+    static const Eigen::MatrixXf lm = tracked("bbaf2n");
+    static const auto c = synth::AvatarCalibration::fromTracked({lm}, {labels("bbaf2n", lm.rows())});
     return c;
 }
 
@@ -109,15 +127,41 @@ TEST(Avatar, ShippedModelsChannelsFollowTheRealFace) {
     EXPECT_GT(eval::pearson(channel(synthesised, 0), channel(real, 0)), 0.6);
 }
 
+TEST(Avatar, ShippedModelsVisemesBeatTheMajorityClassOnAHeldOutFace) {
+    const synth::Model model = synth::Model::load(std::string(MP_SOURCE_DIR) + "/models/grid-s1.mpm");
+    ASSERT_TRUE(model.avatar);
+    const Eigen::MatrixXf lm = tracked("bbaz4n");  // held out
+    const std::vector<int> truth = labels("bbaz4n", lm.rows());
+    std::array<int, synth::kVisemeCount> count{};
+    int right = 0, frames = 0;
+    Eigen::Matrix<float, 1, 136> row;
+    for (Eigen::Index t = 0; t < lm.rows(); ++t) {
+        if (!lm.row(t).allFinite()) continue;
+        row = lm.row(t);
+        const AvatarFrame f = synth::avatarFrame(*model.avatar, row.data());
+        const int top = int(std::max_element(f.visemes.begin(), f.visemes.end()) - f.visemes.begin());
+        right += top == truth[size_t(t)];
+        ++count[size_t(truth[size_t(t)])];
+        ++frames;
+    }
+    const int majority = *std::max_element(count.begin(), count.end());
+    // A regression that learned nothing names the majority class (sil) everywhere or worse.
+    EXPECT_GT(right, majority) << right << " right, majority " << majority << " of " << frames;
+}
+
 TEST(Avatar, CalibrationRoundTripsAndIsValidatedOnLoad) {
     io::Container c;
     calibration().save(c, "avatar/");
     const auto back = synth::AvatarCalibration::load(c, "avatar/");
     EXPECT_EQ(back.rest, calibration().rest);
     EXPECT_EQ(back.high, calibration().high);
+    EXPECT_EQ(back.visemeWeights, calibration().visemeWeights);
     Eigen::VectorXf inverted = calibration().high;
     inverted[0] = calibration().low[0] - 1;
     c.putVector("avatar/high", inverted);
     EXPECT_THROW(synth::AvatarCalibration::load(c, "avatar/"), io::FormatError);
-    EXPECT_THROW(synth::AvatarCalibration::fromTracked({tracked("bbaz4n").topRows(30)}), std::invalid_argument);
+    EXPECT_THROW(synth::AvatarCalibration::fromTracked({tracked("bbaz4n").topRows(30)}, {std::vector<int>(30, 0)}),
+                 std::invalid_argument);
+    EXPECT_THROW(synth::AvatarCalibration::fromTracked({tracked("bbaz4n")}, {std::vector<int>(30, 0)}),
+                 std::invalid_argument);  // labels for another number of frames
 }
