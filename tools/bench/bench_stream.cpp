@@ -5,6 +5,7 @@
 // trained on the model's own training clips (its info/training_clips).
 //
 // usage: bench_stream MODEL CORPUS [CLIP_LIST|all] [--baselines] [--voice DIR]... [--strangers CORPUS]
+//                     [--alignments DIR [--dictionary FILE]]
 //   CLIP_LIST defaults to models/splits/test.txt ("all": every clip of
 //   CORPUS). Each --voice DIR also scores a text-to-speech voice saying those
 //   clips' sentences in the speaker's timing (DIR/ID.wav, tools/tts_voices.py)
@@ -18,7 +19,11 @@
 //   audio-energy baseline (trained even without --baselines). With a model that has avatar channels,
 //   each set also gets their agreement: every channel of the stream's face
 //   against the same channel of the tracked face (correlation per clip,
-//   averaged), beside how much the tracked channel moves.
+//   averaged), beside how much the tracked channel moves; with --alignments
+//   (the clips' word alignments, DIR/ID.align; the dictionary defaults to
+//   Debian's CMU dictionary) the sets of CORPUS's clips (the speaker's and the
+//   voices') also get the visemes' frame accuracy against the labels
+//   (train/viseme_labels.hpp), beside the majority class's, and a confusion summary.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -38,6 +43,7 @@
 #include "media/audio_file.hpp"
 #include "synth/synthesizer.hpp"
 #include "train/training_clips.hpp"
+#include "train/viseme_labels.hpp"
 
 using namespace mp;
 
@@ -202,6 +208,55 @@ void printRows(const EvalSet& set, const std::vector<Row>& rows) {
     std::fflush(stdout);
 }
 
+// The visemes of the stream's faces (and of the tracked faces, through the
+// same regression) against the labels from the word alignments, frame by frame.
+struct VisemeScores {
+    static constexpr int V = synth::kVisemeCount;
+    long frames = 0, streamRight = 0, trackedRight = 0;
+    double streamTrueWeight = 0;                   // the weight the stream gives the labelled viseme
+    std::array<std::array<long, V>, V> confusion{};  // [label][the stream's most weighted]
+    std::array<long, V> perLabel{};
+
+    static int top(const std::array<float, V>& w) { return int(std::max_element(w.begin(), w.end()) - w.begin()); }
+
+    void add(int label, const std::array<float, V>& stream, const std::array<float, V>& tracked) {
+        if (label < 0) return;
+        ++frames;
+        ++perLabel[size_t(label)];
+        const int s = top(stream);
+        ++confusion[size_t(label)][size_t(s)];
+        streamRight += s == label;
+        trackedRight += top(tracked) == label;
+        streamTrueWeight += stream[size_t(label)];
+    }
+
+    void print(const std::string& label) const {
+        const long majority = *std::max_element(perLabel.begin(), perLabel.end());
+        const int majorityClass = int(std::max_element(perLabel.begin(), perLabel.end()) - perLabel.begin());
+        std::printf("\n%s: visemes against the word alignments' labels (%ld frames at 25 Hz)\n", label.c_str(), frames);
+        std::printf("frame accuracy: stream %.3f, tracked face %.3f, majority class (%s) %.3f; "
+                    "mean weight on the labelled viseme %.3f\n",
+                    double(streamRight) / double(frames), double(trackedRight) / double(frames),
+                    synth::kVisemeNames[size_t(majorityClass)], double(majority) / double(frames),
+                    streamTrueWeight / double(frames));
+        std::printf("%-6s %7s %8s  %s\n", "label", "share", "recall", "the stream's choices for it (share)");
+        for (int v = 0; v < V; ++v) {
+            if (perLabel[size_t(v)] == 0) continue;
+            std::array<int, V> order{};
+            for (int k = 0; k < V; ++k) order[size_t(k)] = k;
+            std::sort(order.begin(), order.end(), [&](int a, int b) { return confusion[size_t(v)][size_t(a)] > confusion[size_t(v)][size_t(b)]; });
+            std::string top3;
+            for (int k = 0; k < 3 && confusion[size_t(v)][size_t(order[size_t(k)])] > 0; ++k)
+                top3 += std::string(k ? ", " : "") + synth::kVisemeNames[size_t(order[size_t(k)])] + " " +
+                        std::to_string(int(std::lround(100.0 * double(confusion[size_t(v)][size_t(order[size_t(k)])]) /
+                                                       double(perLabel[size_t(v)])))) + "%";
+            std::printf("%-6s %7.3f %8.3f  %s\n", synth::kVisemeNames[size_t(v)],
+                        double(perLabel[size_t(v)]) / double(frames),
+                        double(confusion[size_t(v)][size_t(v)]) / double(perLabel[size_t(v)]), top3.c_str());
+        }
+    }
+};
+
 // Avatar channels of the stream's predicted faces against the tracked faces'.
 void printChannelAgreement(const synth::Model& model, const EvalSet& set) {
     if (!model.avatar) return;
@@ -209,6 +264,7 @@ void printChannelAgreement(const synth::Model& model, const EvalSet& set) {
     std::vector<std::vector<double>> corr(K);
     std::vector<double> activity(K, 0.0);
     int clips = 0;
+    VisemeScores visemes;
     for (size_t i = 0; i < set.clips.size(); ++i) {
         double seconds = 0;
         long frames = 0;
@@ -224,6 +280,7 @@ void printChannelAgreement(const synth::Model& model, const EvalSet& set) {
             for (int k = 0; k < synth::kBlendshapeCount; ++k) x[size_t(k) + 1] = a.blendshapes[size_t(k)], y[size_t(k) + 1] = b.blendshapes[size_t(k)];
             predicted.push_back(x);
             tracked.push_back(y);
+            if (!set.clips[i].visemes.empty()) visemes.add(set.clips[i].visemes[size_t(t)], a.visemes, b.visemes);
         }
         if (predicted.size() < 3) continue;
         ++clips;
@@ -244,6 +301,7 @@ void printChannelAgreement(const synth::Model& model, const EvalSet& set) {
                     corr[size_t(k)].empty() ? std::nan("") : sum / double(corr[size_t(k)].size()),
                     activity[size_t(k)] / std::max(1, clips));
     }
+    if (visemes.frames > 0) visemes.print(set.label);
     std::fflush(stdout);
 }
 
@@ -274,13 +332,13 @@ int main(int argc, char** argv) {
     if (argc < 3) {
         std::fprintf(stderr,
                      "usage: bench_stream MODEL CORPUS [CLIP_LIST|all] [--baselines] [--voice DIR]... "
-                     "[--strangers CORPUS]\n");
+                     "[--strangers CORPUS] [--alignments DIR [--dictionary FILE]]\n");
         return 2;
     }
     try {
         const synth::Model model = synth::Model::load(argv[1]);
         const io::Corpus corpus = io::loadCorpus(argv[2]);
-        std::string list = "models/splits/test.txt", strangers;
+        std::string list = "models/splits/test.txt", strangers, alignments, dictionary = train::kDebianCmuDictionary;
         std::vector<std::string> voiceDirs;
         bool withBaselines = false;
         for (int i = 3; i < argc; ++i) {
@@ -291,6 +349,10 @@ int main(int argc, char** argv) {
                 voiceDirs.push_back(argv[++i]);
             else if (a == "--strangers" && i + 1 < argc)
                 strangers = argv[++i];
+            else if (a == "--alignments" && i + 1 < argc)
+                alignments = argv[++i];
+            else if (a == "--dictionary" && i + 1 < argc)
+                dictionary = argv[++i];
             else
                 list = a;
         }
@@ -299,7 +361,9 @@ int main(int argc, char** argv) {
             for (const auto& c : corpus.clips) ids.push_back(c.id);
         else
             ids = readIds(list);
-        const std::vector<train::TrainingClip> own = train::loadTrainingClips(corpus, ids, {});
+        std::vector<train::TrainingClip> own = train::loadTrainingClips(corpus, ids, {});
+        if (!alignments.empty())
+            train::labelVisemes(own, alignments, train::Pronunciations::load(dictionary), synth::Model::kVideoFps);
         std::vector<EvalSet> sets;
         sets.push_back(evalSet(argv[2], own, model));
         for (const auto& dir : voiceDirs) {  // the voice's recording in place of the speaker's own
