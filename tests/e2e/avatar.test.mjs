@@ -1,8 +1,8 @@
 // The 3D avatar page (web/demo/avatar.html) in headless Chromium, with a model
 // that has avatar channels ($MOUTHPIECE_MODEL, as helpers' modelFile() reads
 // it): a sample sentence must move the procedural head's jaw (its jawOpen
-// influence, read through window.__avatar, ranges widely and stays in
-// [0, 1]) with no console errors; a glTF avatar (the procedural head
+// influence, read through window.__avatar, ranges widely, stays in [0, 1]
+// and follows the audio's level) with no console errors; a glTF avatar (the procedural head
 // exported by three's GLTFExporter, its target names capitalised) must be
 // driven the same way; an avatar URL that does not load must be reported on
 // the page while the procedural head keeps working. A model without avatar
@@ -16,6 +16,10 @@ import { createSynthesizer } from '../../web/index.mjs';
 import { artifact, collectErrors, launch, modelFile, serve } from './helpers.mjs';
 
 const MIN_JAW_RANGE = 0.2;  // of jawOpen over a sentence: a mouth that visibly opens and closes
+// jawOpen's correlation with the audio's level over the sentence: the jaw opens when there is sound (a
+// face that ignored the voice would be near 0; the energy envelope as a predictor of s1's real mouth
+// opening reaches 0.70 on held-out clips, models/README.md).
+const MIN_ENVELOPE_CORR = 0.4;
 
 let server, browser, hasChannels;
 before(async () => {
@@ -39,20 +43,46 @@ async function openAvatarPage(query = '') {
   return { page, errors };
 }
 
-// Plays the first sample sentence; the head's jawOpen influence sampled every 50 ms until it has been heard.
+// Plays the first sample sentence; the head's jawOpen influence sampled every 50 ms until it has been
+// heard, each sample with the audio's level then (dB RMS of the 40 ms of the sample's own audio, decoded
+// in the page, centred on the player's time).
 async function speakSample(page, screenshot) {
   await page.evaluate(() => {
     window.__jaw = [];
-    window.__sampler = setInterval(() => window.__jaw.push(window.__avatar.influences().jawOpen), 50);
+    const player = document.getElementById('player');
+    window.__sampler = setInterval(() => {
+      if (!player.paused) window.__jaw.push({ time: player.currentTime, jaw: window.__avatar.influences().jawOpen });
+    }, 50);
   });
   await page.locator('#samples button').first().click();
   await page.waitForFunction(() => document.getElementById('player').currentTime > 1, null, { timeout: 30000 });
   if (screenshot) await page.screenshot({ path: artifact(screenshot) });
   await page.waitForFunction(() => document.getElementById('player').ended, null, { timeout: 30000 });
-  return page.evaluate(() => {
+  const samples = await page.evaluate(async () => {
     clearInterval(window.__sampler);
-    return window.__jaw;
+    const bytes = await (await fetch(document.getElementById('player').currentSrc)).arrayBuffer();
+    const audio = await new OfflineAudioContext(1, 1, 16000).decodeAudioData(bytes);
+    const pcm = audio.getChannelData(0), half = Math.round(0.02 * audio.sampleRate);
+    return window.__jaw.map(({ time, jaw }) => {
+      const mid = Math.round(time * audio.sampleRate);
+      let sum = 0, n = 0;
+      for (let i = Math.max(0, mid - half); i < Math.min(pcm.length, mid + half); ++i, ++n) sum += pcm[i] * pcm[i];
+      return { jaw, level: 10 * Math.log10(Math.max(1e-6, sum / Math.max(1, n))) };
+    });
   });
+  return Object.assign(samples.map((s) => s.jaw), { levels: samples.map((s) => s.level) });
+}
+
+function pearson(x, y) {
+  const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length;
+  const mx = mean(x), my = mean(y);
+  let sxy = 0, sxx = 0, syy = 0;
+  for (let i = 0; i < x.length; ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) ** 2;
+    syy += (y[i] - my) ** 2;
+  }
+  return sxy / Math.sqrt(sxx * syy);
 }
 
 // True (and the test skipped) when the model has no avatar channels to drive the head.
@@ -83,6 +113,8 @@ test('a sample sentence opens and closes the 3D head\'s jaw', async (t) => {
   assert.ok(jaw.length > 20, `${jaw.length} samples`);
   assert.ok(jaw.every((v) => v >= 0 && v <= 1), `jawOpen within [0, 1]: ${Math.min(...jaw)}..${Math.max(...jaw)}`);
   assert.ok(range > MIN_JAW_RANGE, `jawOpen ranged ${range.toFixed(2)} over the sentence (more than ${MIN_JAW_RANGE} wanted)`);
+  const r = pearson(jaw, jaw.levels);
+  assert.ok(r > MIN_ENVELOPE_CORR, `jawOpen against the audio's level: r = ${r.toFixed(2)} (more than ${MIN_ENVELOPE_CORR} wanted)`);
   assert.notEqual(await page.locator('#viseme').textContent(), '', 'the live figures show a viseme');
   assert.deepEqual(errors, []);
   await page.close();
