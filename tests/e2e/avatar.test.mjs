@@ -110,10 +110,12 @@ test('a sample sentence opens and closes the 3D head\'s jaw', async (t) => {
   await page.screenshot({ path: artifact('avatar-idle.png') });
   const jaw = await speakSample(page, 'avatar.png');
   const range = Math.max(...jaw) - Math.min(...jaw);
-  assert.ok(jaw.length > 20, `${jaw.length} samples`);
+  // While the sentence plays (about 3 s; software WebGL starves the 50 ms timer to 100-200 ms).
+  assert.ok(jaw.length >= 10, `${jaw.length} samples`);
   assert.ok(jaw.every((v) => v >= 0 && v <= 1), `jawOpen within [0, 1]: ${Math.min(...jaw)}..${Math.max(...jaw)}`);
   assert.ok(range > MIN_JAW_RANGE, `jawOpen ranged ${range.toFixed(2)} over the sentence (more than ${MIN_JAW_RANGE} wanted)`);
   const r = pearson(jaw, jaw.levels);
+  console.log(`jawOpen against the audio's level: r = ${r.toFixed(2)} over ${jaw.length} samples`);
   assert.ok(r > MIN_ENVELOPE_CORR, `jawOpen against the audio's level: r = ${r.toFixed(2)} (more than ${MIN_ENVELOPE_CORR} wanted)`);
   assert.notEqual(await page.locator('#viseme').textContent(), '', 'the live figures show a viseme');
   assert.deepEqual(errors, []);
