@@ -13,7 +13,7 @@ import { readFileSync } from 'node:fs';
 import { after, before, test } from 'node:test';
 
 import { createSynthesizer } from '../../web/index.mjs';
-import { artifact, collectErrors, launch, modelFile, serve } from './helpers.mjs';
+import { artifact, collectErrors, launch, modelFile, pearson, serve } from './helpers.mjs';
 
 const MIN_JAW_RANGE = 0.2;  // of jawOpen over a sentence: a mouth that visibly opens and closes
 // jawOpen's correlation with the audio's level over the sentence: the jaw opens when there is sound (a
@@ -71,18 +71,6 @@ async function speakSample(page, screenshot) {
     });
   });
   return Object.assign(samples.map((s) => s.jaw), { levels: samples.map((s) => s.level) });
-}
-
-function pearson(x, y) {
-  const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length;
-  const mx = mean(x), my = mean(y);
-  let sxy = 0, sxx = 0, syy = 0;
-  for (let i = 0; i < x.length; ++i) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sxx += (x[i] - mx) ** 2;
-    syy += (y[i] - my) ** 2;
-  }
-  return sxy / Math.sqrt(sxx * syy);
 }
 
 // True (and the test skipped) when the model has no avatar channels to drive the head.
