@@ -16,9 +16,12 @@ import { createSynthesizer } from '../../web/index.mjs';
 import { artifact, collectErrors, launch, modelFile, pearson, serve } from './helpers.mjs';
 
 const MIN_JAW_RANGE = 0.2;  // of jawOpen over a sentence: a mouth that visibly opens and closes
-// jawOpen's correlation with the audio's level over the sentence: the jaw opens when there is sound (a
-// face that ignored the voice would be near 0; the energy envelope as a predictor of s1's real mouth
-// opening reaches 0.70 on held-out clips, models/README.md).
+// jawOpen's correlation with the audio's level over the sentence, at the lag (0-200 ms) where it is
+// best: the jaw opens when there is sound (a face that ignored the voice would be near 0; the energy
+// envelope as a predictor of s1's real mouth opening reaches 0.70 on held-out clips, models/README.md).
+// The lag is searched because software WebGL draws the head at a few frames per second, so what a
+// sample reads trails the player's clock by 10-180 ms (six runs: best r 0.51-0.63; at lag 0 r fell
+// to 0.15 once).
 const MIN_ENVELOPE_CORR = 0.4;
 
 let server, browser, hasChannels;
@@ -63,14 +66,16 @@ async function speakSample(page, screenshot) {
     const bytes = await (await fetch(document.getElementById('player').currentSrc)).arrayBuffer();
     const audio = await new OfflineAudioContext(1, 1, 16000).decodeAudioData(bytes);
     const pcm = audio.getChannelData(0), half = Math.round(0.02 * audio.sampleRate);
-    return window.__jaw.map(({ time, jaw }) => {
+    const level = (time) => {
       const mid = Math.round(time * audio.sampleRate);
       let sum = 0, n = 0;
       for (let i = Math.max(0, mid - half); i < Math.min(pcm.length, mid + half); ++i, ++n) sum += pcm[i] * pcm[i];
-      return { jaw, level: 10 * Math.log10(Math.max(1e-6, sum / Math.max(1, n))) };
-    });
+      return 10 * Math.log10(Math.max(1e-6, sum / Math.max(1, n)));
+    };
+    // The level at each lag the face may trail the player's clock by (0-200 ms, every 10 ms).
+    return window.__jaw.map(({ time, jaw }) => ({ jaw, levels: Array.from({ length: 21 }, (_, k) => level(time - 0.01 * k)) }));
   });
-  return Object.assign(samples.map((s) => s.jaw), { levels: samples.map((s) => s.level) });
+  return Object.assign(samples.map((s) => s.jaw), { levelsAtLag: (k) => samples.map((s) => s.levels[k]) });
 }
 
 // True (and the test skipped) when the model has no avatar channels to drive the head.
@@ -102,8 +107,9 @@ test('a sample sentence opens and closes the 3D head\'s jaw', async (t) => {
   assert.ok(jaw.length >= 10, `${jaw.length} samples`);
   assert.ok(jaw.every((v) => v >= 0 && v <= 1), `jawOpen within [0, 1]: ${Math.min(...jaw)}..${Math.max(...jaw)}`);
   assert.ok(range > MIN_JAW_RANGE, `jawOpen ranged ${range.toFixed(2)} over the sentence (more than ${MIN_JAW_RANGE} wanted)`);
-  const r = pearson(jaw, jaw.levels);
-  console.log(`jawOpen against the audio's level: r = ${r.toFixed(2)} over ${jaw.length} samples`);
+  const byLag = Array.from({ length: 21 }, (_, k) => pearson(jaw, jaw.levelsAtLag(k)));
+  const lag = byLag.indexOf(Math.max(...byLag)), r = byLag[lag];
+  console.log(`jawOpen against the audio's level: r = ${r.toFixed(2)} with the face ${10 * lag} ms behind the player's clock, over ${jaw.length} samples (r at 0 ms ${byLag[0].toFixed(2)})`);
   assert.ok(r > MIN_ENVELOPE_CORR, `jawOpen against the audio's level: r = ${r.toFixed(2)} (more than ${MIN_ENVELOPE_CORR} wanted)`);
   assert.notEqual(await page.locator('#viseme').textContent(), '', 'the live figures show a viseme');
   assert.deepEqual(errors, []);
