@@ -77,6 +77,17 @@ float quantile(std::vector<float> v, double q) {
 
 float clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
+// The viseme regression's inputs of one frame's measures.
+void visemeInputs(const AvatarCalibration& cal, const Measures& m, float* out) {
+    // Beyond 3 of the speaker's ranges from rest a measure is a tracking
+    // failure, not a mouth shape: clamped, it cannot dominate the fit.
+    for (int k = 0; k < kMeasureCount; ++k) {
+        const float z = std::clamp((m[size_t(k)] - cal.rest[k]) / std::max(cal.high[k] - cal.low[k], 1e-6f), -3.0f, 3.0f);
+        out[k] = z;
+        out[kMeasureCount + k] = z * z;
+    }
+}
+
 }  // namespace
 
 AvatarCalibration AvatarCalibration::fromTracked(const std::vector<Eigen::MatrixXf>& landmarks,
@@ -140,16 +151,6 @@ AvatarCalibration AvatarCalibration::load(const io::Container& c, const std::str
                                  io::Extent::exactly(kVisemeInputs + 1, "the viseme inputs and a bias"))};
     if ((a.low.array() > a.high.array()).any()) f.fail("low", "exceeds avatar/high");
     return a;
-}
-
-void visemeInputs(const AvatarCalibration& cal, const Measures& m, float* out) {
-    // Beyond 3 of the speaker's ranges from rest a measure is a tracking
-    // failure, not a mouth shape: clamped, it cannot dominate the fit.
-    for (int k = 0; k < kMeasureCount; ++k) {
-        const float z = std::clamp((m[size_t(k)] - cal.rest[k]) / std::max(cal.high[k] - cal.low[k], 1e-6f), -3.0f, 3.0f);
-        out[k] = z;
-        out[kMeasureCount + k] = z * z;
-    }
 }
 
 AvatarFrame avatarFrame(const AvatarCalibration& cal, const float* landmarks) {

@@ -63,9 +63,6 @@ struct AvatarFrame {
     std::array<float, kVisemeCount> visemes{};
 };
 
-// The viseme regression's inputs of one frame's measures.
-void visemeInputs(const AvatarCalibration& calibration, const Measures& m, float* out);
-
 // Does not allocate.
 AvatarFrame avatarFrame(const AvatarCalibration& calibration, const float* landmarks);
 

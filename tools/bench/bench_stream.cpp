@@ -231,8 +231,8 @@ struct VisemeScores {
     }
 
     void print(const std::string& label) const {
-        const long majority = *std::max_element(perLabel.begin(), perLabel.end());
         const int majorityClass = int(std::max_element(perLabel.begin(), perLabel.end()) - perLabel.begin());
+        const long majority = perLabel[size_t(majorityClass)];
         std::printf("\n%s: visemes against the word alignments' labels (%ld frames at 25 Hz)\n", label.c_str(), frames);
         std::printf("frame accuracy: stream %.3f, tracked face %.3f, majority class (%s) %.3f; "
                     "mean weight on the labelled viseme %.3f\n",
@@ -242,14 +242,16 @@ struct VisemeScores {
         std::printf("%-6s %7s %8s  %s\n", "label", "share", "recall", "the stream's choices for it (share)");
         for (int v = 0; v < V; ++v) {
             if (perLabel[size_t(v)] == 0) continue;
+            const auto& chosen = confusion[size_t(v)];
             std::array<int, V> order{};
             for (int k = 0; k < V; ++k) order[size_t(k)] = k;
-            std::sort(order.begin(), order.end(), [&](int a, int b) { return confusion[size_t(v)][size_t(a)] > confusion[size_t(v)][size_t(b)]; });
+            std::sort(order.begin(), order.end(), [&](int a, int b) { return chosen[size_t(a)] > chosen[size_t(b)]; });
             std::string top3;
-            for (int k = 0; k < 3 && confusion[size_t(v)][size_t(order[size_t(k)])] > 0; ++k)
-                top3 += std::string(k ? ", " : "") + synth::kVisemeNames[size_t(order[size_t(k)])] + " " +
-                        std::to_string(int(std::lround(100.0 * double(confusion[size_t(v)][size_t(order[size_t(k)])]) /
-                                                       double(perLabel[size_t(v)])))) + "%";
+            for (int k = 0; k < 3 && chosen[size_t(order[size_t(k)])] > 0; ++k) {
+                const int c = order[size_t(k)];
+                const long percent = std::lround(100.0 * double(chosen[size_t(c)]) / double(perLabel[size_t(v)]));
+                top3 += std::string(k ? ", " : "") + synth::kVisemeNames[size_t(c)] + " " + std::to_string(percent) + "%";
+            }
             std::printf("%-6s %7.3f %8.3f  %s\n", synth::kVisemeNames[size_t(v)],
                         double(perLabel[size_t(v)]) / double(frames),
                         double(confusion[size_t(v)][size_t(v)]) / double(perLabel[size_t(v)]), top3.c_str());
