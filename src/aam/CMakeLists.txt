@@ -10,5 +10,6 @@ target_sources(mp_core PRIVATE
   model.cpp
   trainer.cpp
   fit.cpp
+  retarget.cpp
   params_csv.cpp
 )

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 // Static so no other translation unit's copy of stb can clash with these.
 #define STB_IMAGE_STATIC
@@ -82,6 +84,51 @@ Image crop(const Image& img, int x, int y, int w, int h) {
     if (x1 <= x0 || y1 <= y0) throw std::invalid_argument("crop: the region lies outside the image");
     Image out(x1 - x0, y1 - y0);
     for (int r = y0; r < y1; ++r) std::copy_n(img.pixel(x0, r), 3 * out.width, out.pixel(0, r - y0));
+    return out;
+}
+
+namespace {
+
+// Per output index along one axis: the input indices and weights that make it.
+// Shrinking, the input cells it covers weighted by overlap; enlarging, the two
+// nearest (bilinear between pixel centres).
+std::vector<std::vector<std::pair<int, float>>> axisWeights(int from, int to) {
+    std::vector<std::vector<std::pair<int, float>>> w(static_cast<size_t>(to));
+    const double step = double(from) / to;
+    for (int o = 0; o < to; ++o) {
+        if (step >= 1) {
+            const double a = o * step, b = (o + 1) * step;
+            for (int i = int(a); i < std::min(from, int(std::ceil(b))); ++i) {
+                const double overlap = std::min(b, i + 1.0) - std::max(a, double(i));
+                if (overlap > 1e-9) w[size_t(o)].emplace_back(i, float(overlap / step));
+            }
+        } else {
+            const double c = std::clamp((o + 0.5) * step - 0.5, 0.0, from - 1.0);
+            const int i = std::min(int(c), from - 1), j = std::min(i + 1, from - 1);
+            w[size_t(o)] = {{i, float(1 - (c - i))}, {j, float(c - i)}};
+        }
+    }
+    return w;
+}
+
+}  // namespace
+
+Image resized(const Image& img, int w, int h) {
+    if (img.empty() || w <= 0 || h <= 0) throw std::invalid_argument("resized: empty image or size");
+    const auto wx = axisWeights(img.width, w), wy = axisWeights(img.height, h);
+    std::vector<float> rows(size_t(h) * img.width * 3, 0.f);  // vertical pass first
+    for (int y = 0; y < h; ++y)
+        for (const auto& [iy, f] : wy[size_t(y)])
+            for (int x = 0; x < img.width; ++x)
+                for (int c = 0; c < 3; ++c) rows[(size_t(y) * img.width + x) * 3 + c] += f * img.pixel(x, iy)[c];
+    Image out(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c) {
+                float v = 0;
+                for (const auto& [ix, f] : wx[size_t(x)]) v += f * rows[(size_t(y) * img.width + ix) * 3 + c];
+                out.pixel(x, y)[c] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
+            }
     return out;
 }
 

@@ -33,6 +33,10 @@ Image tile(const std::vector<Image>& images, int columns);
 // The w x h region at (x, y), clipped to the image. Throws if nothing is left.
 Image crop(const Image& img, int x, int y, int w, int h);
 
+// The image scaled to w x h: each output pixel the mean of the input pixels
+// it covers (bilinear when enlarging). Throws for an empty image or size.
+Image resized(const Image& img, int w, int h);
+
 // Peak signal-to-noise ratio (dB, peak 255) of b against a over the pixels where
 // mask != 0 (all pixels when mask is empty). Throws for mismatched sizes or an empty mask.
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});

@@ -9,6 +9,7 @@ add_library(mp_cli STATIC
   cmd_info.cpp
   cmd_train.cpp
   cmd_synth.cpp
+  cmd_face.cpp
   cmd_landmarks.cpp
   cmd_corpus.cpp
   cmd_mfcc.cpp

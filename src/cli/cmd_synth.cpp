@@ -10,6 +10,7 @@
 #include "io/atomic_file.hpp"
 #include "io/landmarks_csv.hpp"
 #include "media/audio_file.hpp"
+#include "synth/face.hpp"
 #include "synth/synthesizer.hpp"
 
 namespace mp::cli {
@@ -68,6 +69,10 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
                    "put this video (e.g. IN itself) beside the synthesised face")
         ->type_name("VIDEO")
         ->needs(video);
+    app.add_option("--face", args.face,
+                   "draw this face (made by `mouthpiece face`) with the model's motion; --landmarks then gives its "
+                   "landmarks")
+        ->type_name("FACE.mpf");
     app.add_option("--params", args.paramsCsv, "write the AAM parameters (frame,p0,p1,...)")->type_name("P.csv");
     app.add_option("--landmarks", args.landmarksCsv,
                    "write the landmarks (frame,x0,y0,...,x67,y67) in video-frame pixels")
@@ -99,7 +104,8 @@ void defineSynth(CLI::App& app, SynthArgs& args) {
 }
 
 int runSynth(const SynthArgs& args) {
-    const synth::Model model = synth::Model::load(args.model);
+    synth::Model model = synth::Model::load(args.model);
+    if (!args.face.empty()) synth::attachFace(model, synth::Face::load(args.face));
     if (!args.blendshapes.empty() && !model.avatar)
         throw std::invalid_argument(args.model + " has no avatar calibration (it predates them): retrain it to write "
                                     "blend shapes");
@@ -122,7 +128,7 @@ int runSynth(const SynthArgs& args) {
         RenderOptions opt = args.render;
         opt.audioPath = args.input;
         opt.fps = synth::Model::kVideoFps;
-        renderParamsVideo(model.aam, atVideoRate(model, r), args.video, opt);
+        renderParamsVideo(model.drawn(), atVideoRate(model, r), args.video, opt);
     }
     std::fprintf(stderr, "%d frames at %g fps (%.2f s of audio) in %.3f s; mean predictive variance %.4g\n",
                  r.frames(), r.fps, r.frames() / r.fps, seconds, r.variance.mean());

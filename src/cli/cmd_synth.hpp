@@ -10,6 +10,7 @@ namespace mp::cli {
 
 struct SynthArgs {
     std::string model, input;
+    std::string face;  // another person's face to draw (.mpf); empty: the model's own
     std::string paramsCsv, landmarksCsv, blendshapes, video;  // what to write; at least one
     RenderOptions render;                        // with `video`: the input's audio, the side-by-side video
     std::string init = "bc";

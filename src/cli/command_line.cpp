@@ -27,6 +27,8 @@ CommandLine::CommandLine() : app_("mouthpiece: speech-driven facial animation (s
     app_.option_defaults()->always_capture_default();
     add(app_, "train", "corpus -> shared GP-LVM model file (.mpm)", train, defineTrain, runTrain);
     add(app_, "synth", "speech -> AAM parameters and landmarks with a trained model", synth, defineSynth, runSynth);
+    add(app_, "face", "a photo or video of a person -> a face file (.mpf) any model can drive", face, defineFace,
+        runFace);
     add(app_, "info", "print the metadata and arrays of a model, AAM or corpus file", info, defineInfo, runInfo);
     add(app_, "landmarks", "track 68 facial landmarks in a video and write them as CSV", landmarks, defineLandmarks,
         runLandmarks);

@@ -11,6 +11,7 @@
 #include "cli/cmd_aam.hpp"
 #include "cli/cmd_corpus.hpp"
 #include "cli/cmd_eval.hpp"
+#include "cli/cmd_face.hpp"
 #include "cli/cmd_info.hpp"
 #include "cli/cmd_landmarks.hpp"
 #include "cli/cmd_mfcc.hpp"
@@ -38,6 +39,7 @@ public:
     InfoArgs info;
     TrainArgs train;
     SynthArgs synth;
+    FaceArgs face;
     LandmarksArgs landmarks;
     CorpusArgs corpus;
     MfccArgs mfcc;

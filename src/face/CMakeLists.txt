@@ -3,6 +3,7 @@ target_sources(mp_native PRIVATE
   landmarks.cpp
   corpus_builder.cpp
   corpus_aam.cpp
+  face_builder.cpp
 )
 # dlib's headers call BLAS/LAPACK directly; pkg-config gives those as bare
 # .so paths, which the imported target puts before our objects as link

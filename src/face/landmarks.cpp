@@ -4,6 +4,7 @@
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/image_transforms.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "host/progress.hpp"
 #include "io/corpus.hpp"
 #include "media/video_reader.hpp"
 
@@ -126,7 +128,7 @@ FaceTracker::FaceTracker(TrackerOptions options, const std::string& modelPath) :
 FaceTracker::~FaceTracker() = default;
 FaceTracker::FaceTracker(FaceTracker&&) noexcept = default;
 
-LandmarkTrack FaceTracker::track(const std::string& videoPath) {
+LandmarkTrack FaceTracker::track(const std::string& videoPath, Progress* progress) {
     media::VideoReader video(videoPath);
     LandmarkTrack track;
     track.width = video.info().width;
@@ -154,6 +156,7 @@ LandmarkTrack FaceTracker::track(const std::string& videoPath) {
     media::RgbFrame frame;
     Gray img;
     for (long t = 0; video.next(frame); ++t) {
+        if (progress) progress->advance();
         toGray(frame, img);
         points.resize(size_t(t + 1) * kCols, std::numeric_limits<float>::quiet_NaN());
         track.status.push_back(FrameStatus::NoFace);
@@ -184,6 +187,23 @@ LandmarkTrack FaceTracker::track(const std::string& videoPath) {
     track.points = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, kCols, Eigen::RowMajor>>(
         points.data(), track.frames(), kCols);
     return track;
+}
+
+std::vector<Eigen::VectorXf> FaceTracker::facesIn(const aam::Image& image) {
+    Gray img(image.height, image.width);
+    const uint8_t* p = image.rgb.data();
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x, p += 3) img[y][x] = static_cast<unsigned char>((unsigned(p[0]) + p[1] + p[2]) / 3);
+    constexpr long kSmall = 800;  // pixels on the long side
+    const unsigned upsample = std::max(image.width, image.height) < kSmall ? 1 : 0;
+    std::vector<dlib::rectangle> boxes = impl_->detector(img, upsample);
+    std::sort(boxes.begin(), boxes.end(), [](const auto& a, const auto& b) { return a.area() > b.area(); });
+    std::vector<Eigen::VectorXf> faces;
+    for (const auto& box : boxes) {
+        faces.emplace_back(2 * io::kLandmarkPoints);
+        impl_->fit(img, box, faces.back().data());
+    }
+    return faces;
 }
 
 }  // namespace mp::face

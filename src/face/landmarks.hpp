@@ -8,6 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "aam/image.hpp"
+
+namespace mp {
+class Progress;
+}
+
 namespace mp::face {
 
 // $MOUTHPIECE_DLIB_MODEL, else Debian's libdlib-data model.
@@ -48,9 +54,15 @@ public:
     ~FaceTracker();
     FaceTracker(FaceTracker&&) noexcept;
 
-    // Decodes and tracks the whole video. Throws std::runtime_error for an
-    // unreadable video; a video without a face gives NoFace frames, not an error.
-    LandmarkTrack track(const std::string& videoPath);
+    // Decodes and tracks the whole video, advancing `progress` (if given) a
+    // frame at a time. Throws std::runtime_error for an unreadable video; a
+    // video without a face gives NoFace frames, not an error.
+    LandmarkTrack track(const std::string& videoPath, Progress* progress = nullptr);
+
+    // Every frontal face of a still image, largest first, as 136 landmark
+    // coordinates in its pixels. A small image is searched at twice its size
+    // too (the detector finds faces from about 80 pixels wide).
+    std::vector<Eigen::VectorXf> facesIn(const aam::Image& image);
 
 private:
     struct Impl;

@@ -4,4 +4,5 @@ target_sources(mp_core PRIVATE
   frame_rates.cpp
   avatar.cpp
   synthesizer.cpp
+  face.cpp
 )

@@ -34,6 +34,10 @@ struct Model {
     // Free-form provenance kept in the file's metadata under "info/"
     // (training clips, command, attribution).
     std::map<std::string, std::string> info;
+    // Not in the file: another person's face to draw with this model's motion
+    // (synth/face.hpp: attachFace). Synthesis then returns its landmarks.
+    std::optional<aam::AamModel> drawnFace;
+    const aam::AamModel& drawn() const { return drawnFace ? *drawnFace : aam; }
 
     void save(io::Container& c) const;
     void save(const std::string& path) const;  // atomic

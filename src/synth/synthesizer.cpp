@@ -11,14 +11,15 @@ LatentInit parseLatentInit(const std::string& name) {
     throw std::invalid_argument("unknown initialisation '" + name + "' (expected bc or hmm)");
 }
 
-LatentDecoder::LatentDecoder(const Model& model) : model_(model), z_(model.sgplvm.visualDim()) {}
+LatentDecoder::LatentDecoder(const Model& model)
+    : model_(model), z_(model.sgplvm.visualDim()), speaker_(2 * size_t(model.landmarkCount())) {}
 
-float LatentDecoder::decode(const gp::ConstRowRef& x, float* params, float* landmarks) {
+float LatentDecoder::decode(const gp::ConstRowRef& x, float* params, float* landmarks, AvatarFrame& avatar) {
     const double var = model_.sgplvm.predictVisual(x, z_, true);
     const Eigen::RowVectorXd& mean = model_.sgplvm.visualGp().offset;
     for (Eigen::Index i = 0; i < z_.size(); ++i)
         params[i] = static_cast<float>(mean[i] + model_.gain[i] * (z_[i] - mean[i]));
-    model_.aam.shapeFromParams(params, landmarks);
+    model_.drawn().shapeFromParams(params, landmarks);
     // A model whose numbers are in range can still overflow for some audio:
     // an error, never a silent NaN frame.
     bool finite = std::isfinite(static_cast<float>(var));
@@ -26,6 +27,14 @@ float LatentDecoder::decode(const gp::ConstRowRef& x, float* params, float* land
     for (int i = 0; i < 2 * model_.landmarkCount(); ++i) finite = finite && std::isfinite(landmarks[i]);
     if (!finite)
         throw std::runtime_error("synthesis produced non-finite values: the model's numbers are out of range for this audio");
+    if (model_.avatar) {
+        const float* speaker = landmarks;
+        if (model_.drawnFace) {
+            model_.aam.shapeFromParams(params, speaker_.data());
+            speaker = speaker_.data();
+        }
+        avatar = avatarFrame(*model_.avatar, speaker);
+    }
     return static_cast<float>(var);
 }
 
@@ -40,9 +49,10 @@ SynthResult decodeAll(const Model& model, const gp::Mat& X, double fps) {
         landmarks(T, 2 * model.landmarkCount());
     r.variance.resize(T);
     LatentDecoder decoder(model);
+    AvatarFrame avatar;
     for (int t = 0; t < T; ++t) {
-        r.variance[t] = decoder.decode(X.row(t), params.row(t).data(), landmarks.row(t).data());
-        if (model.avatar) r.avatar.push_back(avatarFrame(*model.avatar, landmarks.row(t).data()));
+        r.variance[t] = decoder.decode(X.row(t), params.row(t).data(), landmarks.row(t).data(), avatar);
+        if (model.avatar) r.avatar.push_back(avatar);
     }
     r.params = params;
     r.landmarks = landmarks;
@@ -134,13 +144,10 @@ void StreamingSynthesizer::emit(const FrameCallback& onFrame) {
     StreamFrame f;
     f.index = emitted_;
     f.time = emitted_ * model_.front.frameSeconds();
-    f.variance = decoder_.decode(latent_, params_.data(), landmarks_.data());
+    f.variance = decoder_.decode(latent_, params_.data(), landmarks_.data(), avatar_);
     f.params = params_.data();
     f.landmarks = landmarks_.data();
-    if (model_.avatar) {
-        avatar_ = avatarFrame(*model_.avatar, landmarks_.data());
-        f.avatar = &avatar_;
-    }
+    if (model_.avatar) f.avatar = &avatar_;
     ++emitted_;
     onFrame(f);
 }

@@ -49,16 +49,20 @@ struct SynthResult {
 };
 
 // Latent point -> AAM parameters (articulation gain applied), predictive
-// variance and landmarks, without allocating (scratch is sized once per model).
+// variance, the drawn face's landmarks and the avatar channels (of the
+// model's own speaker's shape), without allocating (scratch is sized once per
+// model).
 class LatentDecoder {
 public:
     explicit LatentDecoder(const Model& model);
-    // Writes paramCount() and 2 * landmarkCount() floats; returns the variance.
-    float decode(const gp::ConstRowRef& x, float* params, float* landmarks);
+    // Writes paramCount() and 2 * landmarkCount() floats, and `avatar` if the
+    // model has avatar channels; returns the variance.
+    float decode(const gp::ConstRowRef& x, float* params, float* landmarks, AvatarFrame& avatar);
 
 private:
     const Model& model_;
     Eigen::RowVectorXd z_;
+    std::vector<float> speaker_;  // the speaker's landmarks when another face is drawn
 };
 
 // Offline synthesis of a mono recording at any rate in 8-96 kHz. Throws

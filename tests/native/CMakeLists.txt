@@ -38,6 +38,7 @@ add_executable(mp_tests
   test_synth.cpp
   test_synth_frame_rates.cpp
   test_synth_avatar.cpp
+  test_synth_face.cpp
   test_train_viseme_labels.cpp
   test_stats_softmax.cpp
   test_common.cpp

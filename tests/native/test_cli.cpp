@@ -133,6 +133,15 @@ TEST(Cli, SynthNeedsSomethingToWriteAndStreamsFromTheEncoder) {
     expectRefused("synth m.mpm in.wav --params p.csv --iterations 2147483648", "--iterations: must be in 0..1000");
     expectRefused("synth m.mpm in.wav --params p.csv --side-by-side v.mpg", "--output");
     expectRefused("synth m.mpm --params p.csv", "IN is required");
+    EXPECT_EQ(parse("synth m.mpm in.wav -o out.mp4 --face me.mpf")->synth.face, "me.mpf");
+}
+
+TEST(Cli, FaceTakesAPictureAndAnOutput) {
+    const auto f = parse("face me.jpg -o me.mpf");
+    EXPECT_EQ(f->face.input, "me.jpg");
+    EXPECT_EQ(f->face.output, "me.mpf");
+    expectRefused("face me.jpg", "--output is required");
+    expectRefused("face -o me.mpf", "IN is required");
 }
 
 TEST(Cli, LandmarksAndCorpusShareTheTrackerOptions) {
@@ -295,12 +304,12 @@ TEST(Cli, EvalResolvesItsInputsAndChecksTheProtocol) {
 }
 
 TEST(Cli, EverySubcommandIsKnownAndUnknownOnesAreRefused) {
-    expectRefused("", "a subcommand is required, one of: train, synth, info");
+    expectRefused("", "a subcommand is required, one of: train, synth, face, info");
     expectRefused("paint x", "paint");
     CommandLine commandLine;
     std::vector<std::string> names;
     for (const CLI::App* sub : commandLine.app().get_subcommands({})) names.push_back(sub->get_name());
-    EXPECT_EQ(names, (std::vector<std::string>{"train", "synth", "info", "landmarks", "corpus", "mfcc", "aam", "render",
+    EXPECT_EQ(names, (std::vector<std::string>{"train", "synth", "face", "info", "landmarks", "corpus", "mfcc", "aam", "render",
                                                 "eval"}));
 }
 

@@ -1,0 +1,193 @@
+// Another person's face (synth/face.hpp, aam/retarget.hpp, face/face_builder.hpp)
+// on real GRID clips of people the model never saw: a face from a video is
+// its frame with the lips most nearly closed; a face from a photo has the
+// tracker's landmarks; at the model's rest the retargeted face is the photo
+// itself; driven by the person's own voice its mouth opens with the model's
+// and with the person's tracked mouth; bad pictures (no face, two faces, too
+// small, cut off, too large) and bad face files are refused with the reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "aam/image.hpp"
+#include "eval/metrics.hpp"
+#include "face/face_builder.hpp"
+#include "io/atomic_file.hpp"
+#include "io/container.hpp"
+#include "media/audio_file.hpp"
+#include "media/video_reader.hpp"
+#include "synth/face.hpp"
+#include "synth/synthesizer.hpp"
+#include "test_paths.hpp"
+#include "video_test_util.hpp"
+
+using namespace mp;
+using test::errorOf;
+
+namespace {
+
+const std::string kClip = "brbk7n";  // a woman of grid-multi
+std::string multi(const std::string& id) { return test::sharedDir() + "/data/grid-multi/" + id + ".mpg"; }
+
+face::FaceTracker& tracker() {
+    static face::FaceTracker t;
+    return t;
+}
+
+const synth::Model& model() {
+    static const synth::Model m = synth::Model::load(std::string(MP_SOURCE_DIR) + "/models/grid-s1.mpm");
+    return m;
+}
+
+aam::Image frame(const std::string& video, long index) {
+    const media::RgbFrame f = media::readFrame(video, index);
+    aam::Image img(f.width, f.height);
+    img.rgb = f.rgb;
+    return img;
+}
+
+const synth::Face& videoFace() {
+    static const synth::Face f = [] {
+        face::FaceReport report;
+        return face::faceFromVideo(multi(kClip), tracker(), report);
+    }();
+    return f;
+}
+
+Eigen::VectorXd opening(const Eigen::MatrixXf& landmarks) { return eval::mouthOpening(landmarks.cast<double>()); }
+
+std::string photoError(const aam::Image& img) {
+    face::FaceReport report;
+    return errorOf([&] { face::faceFromPhoto(img, tracker(), report); });
+}
+
+}  // namespace
+
+TEST(Face, FromAVideoTakesTheFrameWithTheLipsMostNearlyClosed) {
+    face::FaceReport report;
+    const synth::Face f = face::faceFromVideo(multi(kClip), tracker(), report);
+    const face::LandmarkTrack track = tracker().track(multi(kClip));
+    ASSERT_EQ(report.frames, track.frames());
+    EXPECT_EQ(report.framesWithFace, track.frames());  // a face in every frame of this clip
+    const Eigen::VectorXd open = opening(track.points);
+    Eigen::Index least = 0;
+    open.minCoeff(&least);
+    EXPECT_EQ(report.chosenFrame, least);
+    EXPECT_EQ(f.info.at("frame"), std::to_string(least));
+    EXPECT_EQ(f.image.width % 2, 0);
+    EXPECT_EQ(f.image.height % 2, 0);
+}
+
+TEST(Face, FromAPhotoHasTheTrackersLandmarks) {
+    const face::LandmarkTrack track = tracker().track(multi(kClip));
+    const aam::Image photo = frame(multi(kClip), 40);
+    face::FaceReport report;
+    const synth::Face f = face::faceFromPhoto(photo, tracker(), report);
+    // The crop moved the points; their shape is the tracked frame's (within a
+    // pixel: a small photo is searched at twice its size, so the detector's
+    // box, where the shape predictor starts, differs a little).
+    const Eigen::VectorXf tracked = track.points.row(40).transpose();
+    const aam::Similarity s = aam::alignSimilarity(f.landmarks, tracked);
+    EXPECT_NEAR(s.scale(), 1.0, 0.01);
+    EXPECT_LT((s.apply(f.landmarks) - tracked).norm() / std::sqrt(68.0), 1.0);
+}
+
+TEST(Face, BadPicturesAreRefusedWithTheReason) {
+    const aam::Image photo = frame(multi(kClip), 40);
+    EXPECT_NE(photoError(aam::Image(320, 240)).find("no face found"), std::string::npos);
+    EXPECT_NE(photoError(aam::tile({photo, frame(multi("lbax4n"), 40)}, 2)).find("2 faces found"), std::string::npos);
+    // Scaled so that the eyes are 28 pixels apart.
+    const face::LandmarkTrack track = tracker().track(multi(kClip));
+    const Eigen::VectorXf lm = track.points.row(40).transpose();
+    const float eyes = std::hypot(lm[2 * 45] - lm[2 * 36], lm[2 * 45 + 1] - lm[2 * 36 + 1]) * 0.8f;  // centres: ~0.8 of the corners'
+    const float k = 28.f / eyes;
+    const std::string small = photoError(aam::resized(photo, int(photo.width * k), int(photo.height * k)));
+    EXPECT_NE(small.find("too small"), std::string::npos) << small;
+    // The chin cut off by the bottom edge.
+    const int chin = int(track.points(40, 2 * 8 + 1));
+    EXPECT_NE(photoError(aam::crop(photo, 0, 0, photo.width, chin - 10)).find("cut off"), std::string::npos);
+
+    // A file too large to decode is refused from its header.
+    const std::string huge = test::tempPath("huge.png");
+    aam::Image wide(1, 1);
+    std::vector<uint8_t> png = aam::encodePng(wide);
+    png[16] = 0, png[17] = 0, png[18] = 0x27, png[19] = 0x10;  // IHDR width 10000
+    png[20] = 0, png[21] = 0, png[22] = 0x1f, png[23] = 0x40;  // height 8000
+    io::writeFileAtomic(huge, png.data(), png.size());
+    face::FaceReport report;
+    const std::string tooLarge = errorOf([&] { face::faceFromFile(huge, tracker(), report); });
+    EXPECT_NE(tooLarge.find("megapixels"), std::string::npos) << tooLarge;
+    std::filesystem::remove(huge);
+
+    // A video without a face.
+    const std::string blue = test::makeVideo(
+        "face-blue.mpg", {"-f", "lavfi", "-i", "color=c=blue:s=360x288:d=1:r=25", "-c:v", "mpeg1video"});
+    EXPECT_NE(errorOf([&] { face::faceFromFile(blue, tracker(), report); }).find("no usable face in any of the video's 25"),
+              std::string::npos);
+}
+
+TEST(Face, FileRoundTripsAndBadFilesAreRefused) {
+    const synth::Face& f = videoFace();
+    const std::vector<uint8_t> bytes = f.serialize();
+    const synth::Face back = synth::Face::fromBytes(bytes.data(), bytes.size());
+    EXPECT_EQ(back.image.rgb, f.image.rgb);
+    EXPECT_EQ(back.landmarks, f.landmarks);
+    EXPECT_EQ(back.info, f.info);
+    EXPECT_THROW(synth::Face::fromBytes(bytes.data(), bytes.size() / 2), io::FormatError);
+    io::Container c = io::Container::parse(bytes.data(), bytes.size());
+    Eigen::VectorXf outside = f.landmarks;
+    outside[0] = -40;
+    c.putVector("face/landmarks", outside);
+    const auto bad = c.serialize();
+    EXPECT_NE(errorOf([&] { synth::Face::fromBytes(bad.data(), bad.size()); }).find("point 0 lies outside"),
+              std::string::npos);
+    io::Container wrongKind("mouthpiece-model", 2);
+    const auto other = wrongKind.serialize();
+    EXPECT_THROW(synth::Face::fromBytes(other.data(), other.size()), io::FormatError);
+}
+
+TEST(Face, AtTheModelsRestTheRetargetedFaceIsThePhoto) {
+    synth::Model m = model();
+    const synth::Face& f = videoFace();
+    synth::attachFace(m, f);
+    const Eigen::VectorXf rest = synth::restParams(m);
+    EXPECT_LT((m.drawn().shapeFromParams(rest) - f.landmarks).cwiseAbs().maxCoeff(), 1e-2);
+    Eigen::VectorXf photo(m.drawn().warp().textureSize());
+    m.drawn().warp().sample(f.image, f.landmarks, photo.data());
+    EXPECT_LT((m.drawn().textureFromParams(rest) - photo).cwiseAbs().maxCoeff(), 0.05);
+    // The face is drawn in the photo's frame, over the photo.
+    EXPECT_EQ(m.drawn().frameWidth(), f.image.width);
+    EXPECT_EQ(m.drawn().background().rgb, f.image.rgb);
+}
+
+TEST(Face, DrivenByThePersonsVoiceItsMouthFollowsTheModelAndThePersonsMouth) {
+    synth::Model m = model();
+    synth::attachFace(m, videoFace());
+    const media::AudioData audio = media::readAudio(multi(kClip));
+    const synth::SynthResult own = synth::synthesize(model(), audio.samples.data(), audio.samples.size(), audio.sampleRate);
+    const synth::SynthResult drawn = synth::synthesize(m, audio.samples.data(), audio.samples.size(), audio.sampleRate);
+    ASSERT_EQ(own.frames(), drawn.frames());
+    EXPECT_EQ(own.params, drawn.params);  // the same motion
+    EXPECT_GT(eval::pearson(opening(own.landmarks), opening(drawn.landmarks)), 0.98);
+    // The avatar channels stay the model's speaker's.
+    ASSERT_EQ(drawn.avatar.size(), own.avatar.size());
+    EXPECT_EQ(drawn.avatar[100].blendshapes, own.avatar[100].blendshapes);
+
+    // Against the person's own tracked mouth, at the video's 25 Hz (every 4th
+    // 10 ms frame): as close as the model's own speaker's shape is (the
+    // retargeting loses nothing), and clearly above chance.
+    const face::LandmarkTrack track = tracker().track(multi(kClip));
+    const Eigen::Index T = std::min<Eigen::Index>(track.frames(), drawn.frames() / 4);
+    auto at25 = [&](const Eigen::MatrixXf& lm) {
+        Eigen::MatrixXf out(T, lm.cols());
+        for (Eigen::Index t = 0; t < T; ++t) out.row(t) = lm.row(4 * t + 2);
+        return opening(out);
+    };
+    const Eigen::VectorXd real = opening(track.points.topRows(T));
+    const double r = eval::pearson(at25(drawn.landmarks), real), rOwn = eval::pearson(at25(own.landmarks), real);
+    std::printf("self-reenactment of %s: mouth-opening correlation %.3f (the model's own face %.3f) over %ld frames\n",
+                kClip.c_str(), r, rOwn, long(T));
+    EXPECT_NEAR(r, rOwn, 0.03);
+    EXPECT_GT(r, 0.2);
+}
