@@ -1,6 +1,7 @@
 #include "aam/image.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -149,6 +150,63 @@ double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
     if (count == 0) throw std::invalid_argument("psnr: the mask selects no pixels");
     const double mse = se / count;
     return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse);
+}
+
+namespace {
+
+std::vector<double> luma(const Image& img) {
+    std::vector<double> y(size_t(img.width) * img.height);
+    for (size_t i = 0; i < y.size(); ++i)
+        y[i] = 0.299 * img.rgb[3 * i] + 0.587 * img.rgb[3 * i + 1] + 0.114 * img.rgb[3 * i + 2];
+    return y;
+}
+
+// Separable Gaussian blur (11 taps, sigma 1.5), clamped at the border.
+std::vector<double> blurred(const std::vector<double>& v, int w, int h) {
+    constexpr int kRadius = 5;
+    std::array<double, 2 * kRadius + 1> g{};
+    double total = 0;
+    for (int i = -kRadius; i <= kRadius; ++i) total += g[size_t(i + kRadius)] = std::exp(-i * i / (2 * 1.5 * 1.5));
+    for (double& x : g) x /= total;
+    std::vector<double> tmp(v.size()), out(v.size());
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double s = 0;
+            for (int i = -kRadius; i <= kRadius; ++i) s += g[size_t(i + kRadius)] * v[size_t(y) * w + std::clamp(x + i, 0, w - 1)];
+            tmp[size_t(y) * w + x] = s;
+        }
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double s = 0;
+            for (int i = -kRadius; i <= kRadius; ++i) s += g[size_t(i + kRadius)] * tmp[size_t(std::clamp(y + i, 0, h - 1)) * w + x];
+            out[size_t(y) * w + x] = s;
+        }
+    return out;
+}
+
+}  // namespace
+
+double ssim(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
+    requireSize(b, a.width, a.height, "ssim: second image");
+    const size_t n = size_t(a.width) * a.height;
+    if (!mask.empty() && mask.size() != n) throw std::invalid_argument("ssim: mask size differs from the image");
+    const std::vector<double> x = luma(a), y = luma(b);
+    std::vector<double> xx(n), yy(n), xy(n);
+    for (size_t i = 0; i < n; ++i) xx[i] = x[i] * x[i], yy[i] = y[i] * y[i], xy[i] = x[i] * y[i];
+    const auto mx = blurred(x, a.width, a.height), my = blurred(y, a.width, a.height);
+    const auto sxx = blurred(xx, a.width, a.height), syy = blurred(yy, a.width, a.height),
+               sxy = blurred(xy, a.width, a.height);
+    constexpr double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+    double sum = 0;
+    size_t count = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (!mask.empty() && !mask[i]) continue;
+        const double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i], cxy = sxy[i] - mx[i] * my[i];
+        sum += (2 * mx[i] * my[i] + c1) * (2 * cxy + c2) / ((mx[i] * mx[i] + my[i] * my[i] + c1) * (vx + vy + c2));
+        ++count;
+    }
+    if (count == 0) throw std::invalid_argument("ssim: empty mask");
+    return sum / double(count);
 }
 
 }  // namespace mp::aam

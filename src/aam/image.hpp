@@ -41,4 +41,9 @@ Image resized(const Image& img, int w, int h);
 // mask != 0 (all pixels when mask is empty). Throws for mismatched sizes or an empty mask.
 double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});
 
+// Structural similarity (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5,
+// on luma) of b against a, averaged over the pixels where mask != 0 (all when
+// empty). Throws like psnr.
+double ssim(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});
+
 }  // namespace mp::aam

@@ -19,6 +19,8 @@ constexpr int kInnerLips = 60;
 // A frontal face has its nose tip between the eyes: at most this many eye
 // distances off their midpoint (a three-quarter view is about 0.35).
 constexpr float kMaxTurn = 0.25f;
+// An inner-lip gap (in eye distances) above which a photo's mouth is open.
+constexpr float kOpenMouth = 0.08f;
 // Pixels the landmarks must keep from the picture's edge.
 constexpr float kEdgeMargin = 2;
 
@@ -124,6 +126,9 @@ synth::Face faceFromPhoto(const aam::Image& photo, FaceTracker& tracker, FaceRep
         throw FaceInputError(std::to_string(faces.size()) + " faces found: the photo must show one person (crop it to one face)");
     if (const std::string why = refusal(faces[0], img.width, img.height); !why.empty()) throw FaceInputError(why);
     report.framesWithFace = 1;
+    if (mouthGap(faces[0]) > kOpenMouth)
+        report.notes.push_back("the mouth is open in this photo: a face talks best from a photo with the lips closed "
+                               "(the photo is its rest pose)");
     synth::Face face = cropped(img, faces[0]);
     face.info["source"] = "photo";
     return face;

@@ -343,3 +343,25 @@ TEST(AamCorpus, CentringRemovesTheClipMeanOfUsableFramesOnly) {
     for (int t : {0, 1, 3, 4}) after += c.aam.row(t);
     EXPECT_LT(after.cwiseAbs().maxCoeff(), 1e-5f);
 }
+
+// SSIM against its closed form: on flat images only the luminance term is
+// left, (2 mx my + c1) / (mx^2 + my^2 + c1); noise lowers it, identity is 1.
+TEST(Image, SsimMatchesItsClosedFormOnFlatImagesAndFallsWithNoise) {
+    mp::aam::Image a(40, 30), b(40, 30);
+    std::fill(a.rgb.begin(), a.rgb.end(), uint8_t(100));
+    std::fill(b.rgb.begin(), b.rgb.end(), uint8_t(130));
+    const double c1 = (0.01 * 255) * (0.01 * 255);
+    EXPECT_NEAR(mp::aam::ssim(a, b), (2 * 100.0 * 130 + c1) / (100.0 * 100 + 130.0 * 130 + c1), 1e-9);
+    EXPECT_NEAR(mp::aam::ssim(a, a), 1.0, 1e-12);
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<int> small(-10, 10), large(-40, 40);
+    mp::aam::Image noisy = a, noisier = a;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        noisy.rgb[i] = uint8_t(100 + small(rng));
+        noisier.rgb[i] = uint8_t(100 + large(rng));
+    }
+    const double s1 = mp::aam::ssim(noisy, noisy), s2 = mp::aam::ssim(a, noisy), s3 = mp::aam::ssim(a, noisier);
+    EXPECT_NEAR(s1, 1.0, 1e-12);
+    EXPECT_LT(s2, 1.0);
+    EXPECT_LT(s3, s2);
+}

@@ -8,6 +8,8 @@ endfunction()
 mp_bench(bench_mfcc mp_native)
 mp_bench(bench_gp_eval mp_core)
 mp_bench(bench_stream mp_experiment)
+# Native (dlib, video): faces made from strangers' clips, driven by their own voices.
+mp_bench(bench_face mp_native)
 # Portable (mp_core only): tools/bench/wasm builds the same source as WebAssembly.
 mp_bench(bench_synth_stages mp_core)
 mp_bench(bench_nn mp_core)
