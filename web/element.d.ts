@@ -13,7 +13,7 @@ export interface MouthpieceFaceEventMap {
 
 /**
  * <mouthpiece-face>. Attributes: `model` (URL of the .mpm; default the
- * package's GRID model), `src` (an audio file, shown with player controls),
+ * package's GRID model), `face` (URL of a face file from `mouthpiece face`), `src` (an audio file, shown with player controls),
  * `microphone` (a button that starts the microphone).
  */
 export declare class MouthpieceFaceElement extends HTMLElement {

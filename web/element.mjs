@@ -5,6 +5,8 @@
 //   <mouthpiece-face model="models/grid-s1.mpm" src="speech.mp3"></mouthpiece-face>
 //
 // Attributes: model (URL of the .mpm; default the package's GRID model),
+// face (URL of a face file made by `mouthpiece face` from a photo or video:
+// that person speaks with the model's motion; default the model's own face),
 // src (an audio file: the element shows player controls and the face speaks
 // it), microphone (shows a button that starts the microphone). Methods:
 // attachMicrophone(), attachMediaElement(el), decode(bytes), speak(audioBuffer),
@@ -47,8 +49,9 @@ export class MouthpieceFaceElement extends HTMLElement {
 
   connectedCallback() {
     if (this.face) return;
-    const model = this.getAttribute('model');
-    const options = model ? { model: new URL(model, document.baseURI).href } : {};
+    const options = {};
+    for (const name of ['model', 'face'])
+      if (this.hasAttribute(name)) options[name] = new URL(this.getAttribute(name), document.baseURI).href;
     this.face = new TalkingFace(this.canvas, options);
     this.face.addEventListener('frame', (e) => this.dispatchEvent(new CustomEvent('frame', { detail: e.detail })));
     this.face.addEventListener('error', (e) => this.showError(e.error));

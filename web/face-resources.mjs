@@ -33,28 +33,44 @@ export function loadWasm() {
   return once('wasm', () => fetchFacePart(wasmUrl.href, 'synthesiser (WebAssembly)').then((b) => WebAssembly.compile(b)));
 }
 
-async function readModel(bytes) {
+async function readModel(bytes, faceBytes) {
   let synth;
   try {
-    synth = await createSynthesizer({ model: bytes, wasmModule: await loadWasm() });
+    synth = await createSynthesizer({ model: bytes, face: faceBytes, wasmModule: await loadWasm() });
   } catch (e) {
-    throw e instanceof FaceError ? e : new FaceError('model', `The face model could not be read: ${e.message}`, e);
+    if (e instanceof FaceError) throw e;
+    const what = /face file/.test(e.message) ? 'face file' : 'face model';
+    throw new FaceError('model', `The ${what} could not be read: ${e.message}`, e);
   }
   try {
-    return { bytes, appearance: synth.appearance(), info: synth.info, fps: synth.fps, avatarChannels: synth.avatarChannels };
+    return {
+      bytes, faceBytes, appearance: synth.appearance(), info: synth.info, fps: synth.fps, avatarChannels: synth.avatarChannels,
+    };
   } finally {
     synth.dispose();
   }
 }
 
+const isUrl = (v) => typeof v === 'string' || v instanceof URL;
+
 /**
- * A model (URL string, URL, or bytes) read for drawing: { bytes, appearance,
- * info, fps }. One download and one read per URL; bytes are read each time.
+ * A model (URL string, URL, or bytes), and optionally a face file (the
+ * same kinds; null: the model's own face), read for drawing: { bytes,
+ * faceBytes, appearance, info, fps, avatarChannels }. One download per URL
+ * and one read per pair of URLs; bytes are read each time.
  */
-export function loadModel(model) {
-  if (typeof model !== 'string' && !(model instanceof URL)) return readModel(new Uint8Array(model));
-  const url = String(model);
-  return once(`model ${url}`, async () => readModel(await fetchFacePart(url, 'face model')));
+export function loadModel(model, face = null) {
+  const modelBytes = isUrl(model) ? loadBytes(String(model), 'face model') : Promise.resolve(new Uint8Array(model));
+  const faceBytes = face === null ? Promise.resolve(null)
+    : isUrl(face) ? loadBytes(String(face), 'face file') : Promise.resolve(new Uint8Array(face));
+  const read = async () => readModel(await modelBytes, await faceBytes);
+  if (!isUrl(model) || (face !== null && !isUrl(face))) return read();
+  return once(`model ${model} face ${face}`, read);
+}
+
+// The bytes at a URL, downloaded once.
+function loadBytes(url, what) {
+  return once(`bytes ${url}`, () => fetchFacePart(url, what));
 }
 
 let sharedContext = null;  // Promise<AudioContext>

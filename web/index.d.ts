@@ -8,6 +8,8 @@ export const MAX_ITERATIONS: 1000;
 export interface CreateOptions {
   /** The model (.mpm) as bytes or a URL string (in Node also a file path); default: the bundled GRID s1 model. */
   model?: Uint8Array | ArrayBuffer | string | URL;
+  /** A face file (.mpf, made by `mouthpiece face` from a photo or a video) as bytes or a URL string: that person is drawn with the model's motion. Default: the model's own face. */
+  face?: Uint8Array | ArrayBuffer | string | URL | null;
   /** The core's .wasm bytes (scopes that cannot fetch it, e.g. an AudioWorklet). */
   wasmBinary?: ArrayBuffer | Uint8Array;
   /** The core's .wasm compiled elsewhere (e.g. posted from the main thread to an AudioWorklet). */

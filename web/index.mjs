@@ -86,38 +86,42 @@ async function readLocal(location) {
   return readFile(location);
 }
 
-// Model bytes from a Uint8Array, an ArrayBuffer or a URL string (fetched; in
-// Node also a file path or file: URL); undefined means the bundled model.
-async function modelBytes(model) {
-  if (model instanceof Uint8Array) return model;
-  if (model instanceof ArrayBuffer) return new Uint8Array(model);
-  if (model === undefined) {
-    if (typeof URL === 'undefined')
-      fail('no URL support in this scope (an AudioWorklet?): pass the model bytes as { model: Uint8Array }');
-    const url = new URL(DEFAULT_MODEL, import.meta.url);
-    return inNode ? new Uint8Array(await readLocal(url)) : fetchModel(url.href);
-  }
-  if (typeof model === 'string' || (typeof URL !== 'undefined' && model instanceof URL)) {
-    const text = String(model);
+// A file's bytes from a Uint8Array, an ArrayBuffer or a URL string (fetched;
+// in Node also a file path or file: URL). `what` names it in errors.
+async function fileBytes(value, what) {
+  if (value instanceof Uint8Array) return value;
+  if (value instanceof ArrayBuffer) return new Uint8Array(value);
+  if (typeof value === 'string' || (typeof URL !== 'undefined' && value instanceof URL)) {
+    const text = String(value);
     if (inNode && !/^https?:/i.test(text)) return new Uint8Array(await readLocal(text.startsWith('file:') ? new URL(text) : text));
-    return fetchModel(text);
+    return fetchBytes(text, what).catch((e) => fail(e.message));
   }
-  return fail('options.model must be a Uint8Array, an ArrayBuffer or a URL string');
+  return fail(`options.${what} must be a Uint8Array, an ArrayBuffer or a URL string`);
 }
 
-function fetchModel(url) {
-  return fetchBytes(url, 'model').catch((e) => fail(e.message));
+// The model's bytes; undefined means the bundled model.
+async function modelBytes(model) {
+  if (model !== undefined) return fileBytes(model, 'model');
+  if (typeof URL === 'undefined')
+    fail('no URL support in this scope (an AudioWorklet?): pass the model bytes as { model: Uint8Array }');
+  const url = new URL(DEFAULT_MODEL, import.meta.url);
+  return inNode ? new Uint8Array(await readLocal(url)) : fileBytes(url.href, 'model');
 }
 
 /**
  * Loads the core and a model. Options: `model` (Uint8Array | ArrayBuffer | URL
- * string; default the bundled GRID s1 model), and for scopes that cannot fetch
- * the .wasm: `wasmBinary` (bytes), `wasmModule` (a compiled WebAssembly.Module),
+ * string; default the bundled GRID s1 model); `face` (the same kinds: a face
+ * file made by `mouthpiece face` from a photo or a video) to draw that person
+ * with the model's motion; and for scopes that cannot fetch the .wasm:
+ * `wasmBinary` (bytes), `wasmModule` (a compiled WebAssembly.Module),
  * `instantiateWasm`, `locateFile` (Emscripten options).
  */
 export async function createSynthesizer(options = {}) {
-  const [core, bytes] = await Promise.all([getCore(options), modelBytes(options.model)]);
-  return new Synthesizer(core, new core.Model(bytes));
+  const [core, bytes, face] = await Promise.all([
+    getCore(options), modelBytes(options.model),
+    options.face === undefined || options.face === null ? null : fileBytes(options.face, 'face'),
+  ]);
+  return new Synthesizer(core, face ? new core.Model(bytes, face) : new core.Model(bytes));
 }
 
 export class Synthesizer {

@@ -13,6 +13,8 @@ export declare class FaceError extends Error {
 export interface TalkingFaceOptions {
   /** The model (.mpm) as a URL or bytes; default the package's GRID s1 model. Faces given the same URL share one download. */
   model?: string | URL | Uint8Array | ArrayBuffer;
+  /** A face file (.mpf, from `mouthpiece face`) as a URL or bytes: that person speaks with the model's motion; default (null) the model's own face. */
+  face?: string | URL | Uint8Array | ArrayBuffer | null;
 }
 
 /** One synthesised frame, as the `frame` events carry it. */

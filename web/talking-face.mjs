@@ -64,11 +64,12 @@ const elementSources = new WeakMap();
 export class TalkingFace extends EventTarget {
   #pong = null;  // the waiting ping's resolver
 
-  // `options`: model (URL string or bytes).
-  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href } = {}) {
+  // `options`: model (URL string or bytes); face (URL string or bytes of a
+  // face file from `mouthpiece face`; null: the model's own face).
+  constructor(canvas, { model = new URL('../models/grid-s1.mpm', import.meta.url).href, face = null } = {}) {
     super();
     this.canvas = canvas;
-    this.options = { model };
+    this.options = { model, face };
     // synthMs: synthesiser time over all `frames`; lostFrames: overwritten in
     // shared memory before this page read them; draws, lateDraws: display
     // frames of a played source, and those whose frame had not arrived (the
@@ -89,8 +90,9 @@ export class TalkingFace extends EventTarget {
   // faces); the audio graph waits for the first source (browsers start an
   // AudioContext only after a user gesture).
   async #load() {
-    const [{ bytes, appearance, info, fps, avatarChannels }, wasmModule] = await Promise.all([loadModel(this.options.model), loadWasm()]);
-    Object.assign(this, { modelBytes: bytes, wasmModule, appearance, info, fps, avatarChannels });
+    const [{ bytes, faceBytes, appearance, info, fps, avatarChannels }, wasmModule] = await Promise.all([
+      loadModel(this.options.model, this.options.face), loadWasm()]);
+    Object.assign(this, { modelBytes: bytes, faceBytes, wasmModule, appearance, info, fps, avatarChannels });
     try {
       this.renderer = new FaceRenderer(this.canvas, appearance);
     } catch (e) {
@@ -142,10 +144,10 @@ export class TalkingFace extends EventTarget {
   // The synthesiser's node, writing to shared memory where this page may
   // share it (cross-origin isolated), else posting to its port.
   #worklet(ctx) {
-    const { modelBytes: model, wasmModule, appearance: a } = this;
+    const { modelBytes: model, faceBytes: face, wasmModule, appearance: a } = this;
     const make = (ring) => new AudioWorkletNode(ctx, 'mouthpiece-synth', {
       numberOfInputs: 1, numberOfOutputs: 1, outputChannelCount: [1],
-      processorOptions: { model, wasmModule, ring: ring?.options },
+      processorOptions: { model, face, wasmModule, ring: ring?.options },
     });
     if (globalThis.crossOriginIsolated) {
       const arrays = { params: a.paramCount, landmarks: 2 * a.pointCount };

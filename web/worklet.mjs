@@ -3,7 +3,7 @@
 // main thread as soon as it is made: written into shared memory
 // (frame-ring.mjs) when the page gave it a ring, posted over its port
 // otherwise. The worklet scope cannot fetch, so the main thread sends the
-// compiled WebAssembly.Module and the model bytes in processorOptions.
+// compiled WebAssembly.Module, the model bytes and any face file's bytes in processorOptions.
 //
 // A frame: { stream, index, time, contextTime, emitted, variance, level, costMs, params, landmarks
 //   [, mouthOpen, blendshapes, visemes] } (the avatar channels when the model has them)
@@ -32,7 +32,7 @@ const QUANTUM = 128;  // samples per process() call
 class MouthpieceProcessor extends AudioWorkletProcessor {
   constructor({ processorOptions }) {
     super();
-    const { wasmModule, model, ring } = processorOptions;
+    const { wasmModule, model, face, ring } = processorOptions;
     this.ring = ring ? new FrameRing(ring) : null;
     this.mono = new Float32Array(QUANTUM);
     this.synth = null;
@@ -48,7 +48,7 @@ class MouthpieceProcessor extends AudioWorkletProcessor {
       this.streamId = data.stream;
       if (this.synth) this.#newStream();
     };
-    createSynthesizer({ model, wasmModule })
+    createSynthesizer({ model, face, wasmModule })
       .then((synth) => {
         this.synth = synth;
         this.fps = synth.fps;

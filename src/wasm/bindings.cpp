@@ -14,6 +14,7 @@
 #include "aam/texture_images.hpp"
 #include "audio/mfcc.hpp"
 #include "io/container.hpp"
+#include "synth/face.hpp"
 #include "synth/model.hpp"
 #include "synth/synthesizer.hpp"
 
@@ -182,6 +183,20 @@ public:
               copyFromJs(bytes, "Uint8Array", "Model: bytes", data);
               return std::make_shared<const mp::synth::Model>(mp::synth::Model::fromBytes(data.data(), data.size()));
           })) {}
+    // The model drawing another person's face (a .mpf: synth/face.hpp).
+    Model(const val& bytes, const val& face)
+        : model_(rethrowAsJsError([&] {
+              std::vector<uint8_t> data, faceData;
+              copyFromJs(bytes, "Uint8Array", "Model: bytes", data);
+              copyFromJs(face, "Uint8Array", "Model: face", faceData);
+              auto m = std::make_shared<mp::synth::Model>(mp::synth::Model::fromBytes(data.data(), data.size()));
+              try {
+                  mp::synth::attachFace(*m, mp::synth::Face::fromBytes(faceData.data(), faceData.size()));
+              } catch (const mp::io::FormatError& e) {
+                  throw mp::io::FormatError(std::string("face file: ") + e.what());
+              }
+              return std::shared_ptr<const mp::synth::Model>(std::move(m));
+          })) {}
 
     int paramCount() const { return model_->paramCount(); }
     int landmarkCount() const { return model_->landmarkCount(); }
@@ -226,7 +241,7 @@ public:
     // Everything a GPU renderer needs to draw the face (see web/index.d.ts, Appearance).
     val appearance() const {
         return rethrowAsJsError([&] {
-            const mp::aam::AamModel& aam = model_->aam;
+            const mp::aam::AamModel& aam = model_->drawn();
             const mp::aam::AamModel::Parts& parts = aam.parts();
             const int points = aam.pointCount(), P = aam.paramCount();
             const RowMat shapeBasis = parts.shapeBasis;  // [2 * points][P]
@@ -268,8 +283,8 @@ public:
         return rethrowAsJsError([&] {
             std::vector<float> c;
             copyFromJs(params, "Float32Array", "textureFromParams: params", c);
-            const Eigen::VectorXf t = model_->aam.textureFromParams(Eigen::Map<const Eigen::VectorXf>(c.data(), c.size()));
-            const std::vector<int>& pixels = model_->aam.warp().pixels();
+            const Eigen::VectorXf t = model_->drawn().textureFromParams(Eigen::Map<const Eigen::VectorXf>(c.data(), c.size()));
+            const std::vector<int>& pixels = model_->drawn().warp().pixels();
             val out = val::object();
             out.set("rgb", float32ArrayCopy(t.data(), size_t(t.size())));
             out.set("pixels", typedArrayCopy("Int32Array", pixels.data(), pixels.size()));
@@ -374,6 +389,7 @@ EMSCRIPTEN_BINDINGS(mouthpiece) {
         .property("framePeriodSeconds", &MfccStream::framePeriodSeconds);
     emscripten::class_<Model>("Model")
         .constructor<val>()
+        .constructor<val, val>()
         .property("paramCount", &Model::paramCount)
         .property("landmarkCount", &Model::landmarkCount)
         .property("fps", &Model::fps)

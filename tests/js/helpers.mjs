@@ -1,5 +1,6 @@
 // Shared by the node --test files: where things are, the WASM core, the
 // native CLI, ffmpeg, and small WAV / CSV readers.
+import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -107,4 +108,44 @@ export function maxAbsDiff(a, b, slack = null) {
   let m = 0;
   for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]) - (slack ? slack[i] : 0));
   return m;
+}
+
+// The native `mouthpiece synth` of an audio file (extra CLI `args`, e.g.
+// --face F.mpf), its CSVs written next to `prefix`: { frames, params,
+// landmarks } as flat Float64Arrays (rows without the frame column) and the
+// print rounding of each value.
+export function nativeSynthesis(audioFile, args, prefix) {
+  const params = `${prefix}-params.csv`, landmarks = `${prefix}-lm.csv`;
+  run(nativeBin(), ['synth', modelPath, audioFile, '--params', params, '--landmarks', landmarks, ...args]);
+  const flat = (file) => {
+    const { rows } = readCsv(file);
+    const fields = rows.flatMap((r) => r.slice(1));
+    return { frames: rows.length, data: Float64Array.from(fields, Number), rounding: Float64Array.from(fields, printRounding) };
+  };
+  const p = flat(params), l = flat(landmarks);
+  assert.equal(p.frames, l.frames);
+  return { frames: p.frames, params: p.data, landmarks: l.data, paramsRounding: p.rounding, landmarksRounding: l.rounding };
+}
+
+export const LANDMARK_TOL = 0.01;  // px
+// Parameters, as a fraction of each parameter's largest magnitude in the clip.
+// Not absolute: they reach several hundred (texture units), where one float32
+// step is 6e-5, and the float32 audio front end rounds differently natively
+// (SSE2) and in WASM (SIMD128); seen: 1e-5, and 2e-5 px on the landmarks.
+const PARAM_TOL = 1e-4;
+
+// A WASM synthesis result against nativeSynthesis's, beyond the CSV's own
+// print rounding (the CLI prints 7 significant digits).
+export function assertClose(wasm, native, what) {
+  assert.equal(wasm.frames, native.frames, `${what}: frame count`);
+  const dl = maxAbsDiff(wasm.landmarks, native.landmarks, native.landmarksRounding);
+  assert.ok(dl < LANDMARK_TOL, `${what}: max landmark difference ${dl} px`);
+  const P = wasm.params.length / wasm.frames;
+  const scale = new Float64Array(P);
+  native.params.forEach((v, i) => { scale[i % P] = Math.max(scale[i % P], Math.abs(v)); });
+  let dp = 0;
+  native.params.forEach((v, i) => {
+    dp = Math.max(dp, (Math.abs(wasm.params[i] - v) - native.paramsRounding[i]) / scale[i % P]);
+  });
+  assert.ok(dp < PARAM_TOL, `${what}: max parameter difference ${dp} of the parameter's magnitude`);
 }

@@ -8,16 +8,12 @@ import path from 'node:path';
 import { after, before, test } from 'node:test';
 
 import { createSynthesizer } from '../../web/index.mjs';
-import { extractWav, gridS1, maxAbsDiff, modelPath, nativeBin, printRounding, readCsv, readWav, run, tempDir } from './helpers.mjs';
+import {
+  assertClose, extractWav, gridS1, LANDMARK_TOL, maxAbsDiff, modelPath, nativeBin, nativeSynthesis, readCsv, readWav, run, tempDir,
+} from './helpers.mjs';
 
 // Held-out clips (models/splits/test.txt), at the recording's rate and at 16 kHz.
 const CLIPS = [{ id: 'bbaz4n', rate: 44100 }, { id: 'bgauzp', rate: 16000 }];
-const LANDMARK_TOL = 0.01;  // px
-// Parameters, as a fraction of each parameter's largest magnitude in the clip.
-// Not absolute: they reach several hundred (texture units), where one float32
-// step is 6e-5, and the float32 audio front end rounds differently natively
-// (SSE2) and in WASM (SIMD128); seen: 1e-5, and 2e-5 px on the landmarks.
-const PARAM_TOL = 1e-4;
 
 let tmp, synth;
 const audio = {};  // id -> { file, sampleRate, samples }
@@ -34,35 +30,9 @@ after(() => {
   tmp?.remove();
 });
 
-// The native CLI's result for the same audio: { params, landmarks } as flat
-// Float64Arrays (CSV rows without the frame column) and the frame count.
+// The native CLI's result for the same audio (see nativeSynthesis).
 function nativeSynth(id, args) {
-  const tag = `${id}-${args.join('_')}`;
-  const params = path.join(tmp.dir, `${tag}-params.csv`), landmarks = path.join(tmp.dir, `${tag}-lm.csv`);
-  run(nativeBin(), ['synth', modelPath, audio[id].file, '--params', params, '--landmarks', landmarks, ...args]);
-  const flat = (file) => {
-    const { rows } = readCsv(file);
-    const fields = rows.flatMap((r) => r.slice(1));
-    return { frames: rows.length, data: Float64Array.from(fields, Number), rounding: Float64Array.from(fields, printRounding) };
-  };
-  const p = flat(params), l = flat(landmarks);
-  assert.equal(p.frames, l.frames);
-  return { frames: p.frames, params: p.data, landmarks: l.data, paramsRounding: p.rounding, landmarksRounding: l.rounding };
-}
-
-// Differences beyond the CSV's own print rounding (the CLI prints parameters with 7 significant digits).
-function assertClose(wasm, native, what) {
-  assert.equal(wasm.frames, native.frames, `${what}: frame count`);
-  const dl = maxAbsDiff(wasm.landmarks, native.landmarks, native.landmarksRounding);
-  assert.ok(dl < LANDMARK_TOL, `${what}: max landmark difference ${dl} px`);
-  const P = wasm.params.length / wasm.frames;
-  const scale = new Float64Array(P);
-  native.params.forEach((v, i) => { scale[i % P] = Math.max(scale[i % P], Math.abs(v)); });
-  let dp = 0;
-  native.params.forEach((v, i) => {
-    dp = Math.max(dp, (Math.abs(wasm.params[i] - v) - native.paramsRounding[i]) / scale[i % P]);
-  });
-  assert.ok(dp < PARAM_TOL, `${what}: max parameter difference ${dp} of the parameter's magnitude`);
+  return nativeSynthesis(audio[id].file, args, path.join(tmp.dir, `${id}-${args.join('_')}`));
 }
 
 // Chunk sizes from 1 sample to 1 s, including the AudioWorklet quantum (128).
