@@ -6,7 +6,8 @@
 //
 // Attributes: model (URL of the .mpm; default the package's GRID model),
 // face (URL of a face file made by `mouthpiece face` from a photo or video:
-// that person speaks with the model's motion; default the model's own face),
+// that person speaks with the model's motion; default the model's own face;
+// changing model or face loads the new one),
 // src (an audio file: the element shows player controls and the face speaks
 // it), microphone (shows a button that starts the microphone). Methods:
 // attachMicrophone(), attachMediaElement(el), decode(bytes), speak(audioBuffer),
@@ -22,6 +23,7 @@
 // `error` (detail = { message, kind }; the message is shown over the face
 // unless a listener calls preventDefault()),
 // `ready` once the model is loaded.
+import { acquireAudioContext, releaseAudioContext } from './face-resources.mjs';
 import { TalkingFace } from './talking-face.mjs';
 
 const STYLE = `
@@ -62,6 +64,39 @@ export class MouthpieceFaceElement extends HTMLElement {
   disconnectedCallback() {
     this.face?.dispose();
     this.face = null;
+  }
+
+  static get observedAttributes() { return ['model', 'face']; }
+
+  // Another model or face: a new TalkingFace on a new canvas (the old
+  // canvas's WebGL context is lost with the old face).
+  // A media element (the player) can feed only the AudioContext it first fed,
+  // so the page's context is held over to the new face.
+  attributeChangedCallback(name, before, after) {
+    if (!this.face || before === after) return;
+    const held = this.face.holdsContext ? acquireAudioContext() : null;
+    this.face.dispose();
+    this.face = null;
+    const canvas = document.createElement('canvas');
+    canvas.setAttribute('part', 'canvas');
+    this.canvas.replaceWith(canvas);
+    this.canvas = canvas;
+    this.messageBox.classList.remove('shown');
+    this.connectedCallback();
+    if (held) this.#handOver(held, this.face);
+  }
+
+  // Releases the held context once `face` has its own audio graph in it.
+  async #handOver(held, face) {
+    try {
+      await held;
+    } catch {
+      return;  // no context: the new face opens its own
+    }
+    try {
+      await face.startAudio();
+    } catch { /* shown by the error event */ }
+    releaseAudioContext();
   }
 
   #buildControls() {

@@ -82,6 +82,7 @@ let users = 0;
  * that resolves must be matched by one releaseAudioContext(); the last closes it.
  */
 export async function acquireAudioContext() {
+  users++;  // at once, so that a face handing the context on to its successor keeps it open
   sharedContext ??= (async () => {
     const ctx = new AudioContext({ latencyHint: 'interactive' });
     await ctx.audioWorklet.addModule(workletUrl.href);
@@ -89,10 +90,9 @@ export async function acquireAudioContext() {
   })();
   const context = sharedContext;
   try {
-    const ctx = await context;
-    users++;
-    return ctx;
+    return await context;
   } catch (e) {
+    users--;
     if (sharedContext === context) sharedContext = null;
     throw e;
   }

@@ -105,6 +105,8 @@ export declare class TalkingFace extends EventTarget {
   /** null until the first source starts the audio. */
   readonly latency: FaceLatency | null;
   readonly lastError?: FaceError;
+  /** Opens the face's audio graph now rather than at its first source; resolves when the synthesiser is ready. */
+  startAudio(): Promise<void>;
   /** Live face from the microphone; rejects (and fires `error`) if it is refused. */
   attachMicrophone(): Promise<FaceSource>;
   /** Drives the face from an <audio> or <video> element, whose sound is then delayed to meet the face. */

@@ -270,6 +270,18 @@ export class TalkingFace extends EventTarget {
     return this.source;
   }
 
+  /**
+   * Opens this face's audio graph now (in the page's shared AudioContext)
+   * rather than at its first source; resolves when the synthesiser is ready.
+   */
+  async startAudio() {
+    try {
+      await this.#audio();
+    } catch (e) {
+      throw this.#fail(e);
+    }
+  }
+
   /** Live face from the microphone. Rejects (and fires `error`) if it is refused. */
   async attachMicrophone() {
     let stream;

@@ -83,6 +83,24 @@ player.addEventListener('seeking', () => later(() => { video.currentTime = playe
 
 acceptFiles($('drop'), $('file'), (file) => play(URL.createObjectURL(file), `“${file.name}”`, { withVideo: false }));
 
+// --- your face ---------------------------------------------------------------
+// A face file from `mouthpiece face` (made natively: the landmarks come from
+// dlib's 68-point predictor, about 100 MB, which a page cannot download).
+
+let faceUrl = null;
+function useFace(file) {
+  hideBanner();
+  stopAll();
+  if (faceUrl) URL.revokeObjectURL(faceUrl);
+  faceUrl = file ? URL.createObjectURL(file) : null;
+  if (faceUrl) face.setAttribute('face', faceUrl);
+  else face.removeAttribute('face');
+  $('face-status').hidden = !file;
+  $('face-status').firstElementChild.textContent = file ? `Your face: “${file.name}”.` : '';
+}
+acceptFiles($('face-drop'), $('face-file'), useFace);
+$('face-reset').onclick = () => useFace(null);
+
 // --- plot and figures --------------------------------------------------------
 
 const HISTORY_SECONDS = 10;
