@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Static server for the browser demo: the repository's web/ and models/, the
-// two parts of three.js the avatar page imports (node_modules/three/build/ and
-// node_modules/three/examples/jsm/; nothing else under node_modules/), and
+// parts of node_modules/ the 3D pages import (three.js's build/ and
+// examples/jsm/, TalkingHead's modules/; nothing else under node_modules/), and
 // the GRID sample sentences transcoded on request (Chromium cannot play their
 // MPEG-1) to WebM in a cache outside the repository. Every response carries
 // the headers that make the pages cross-origin isolated (COOP same-origin,
@@ -22,7 +22,7 @@
 //
 // Hostile requests: only GET and HEAD (405 otherwise); only regular files
 // whose real path (symlinks resolved) lies inside web/, models/, the WASM
-// build or one of the two three.js roots; a clip id is transcoded only if its video exists, at most
+// build or one of the module roots; a clip id is transcoded only if its video exists, at most
 // MAX_TRANSCODES at once (503 past a short queue); a 500 says only "server
 // error" (the details go to the server's log).
 //
@@ -54,7 +54,7 @@ const TYPES = {
 };
 
 // The only parts of node_modules/ served, at /node_modules/<root>.
-const THREE_ROOTS = ['three/build/', 'three/examples/jsm/'];
+const MODULE_ROOTS = ['three/build/', 'three/examples/jsm/', '@met4citizen/talkinghead/modules/'];
 
 const httpError = (status, message) => Object.assign(new Error(message), { status });
 
@@ -236,7 +236,7 @@ export function startServer({ port = 8080, host = '127.0.0.1', model = process.e
         await sendFile(req, res, await fileInside(distDir, p.slice('/web/dist/'.length)));
       } else if (p.startsWith('/node_modules/')) {
         const rel = p.slice('/node_modules/'.length);
-        const served = THREE_ROOTS.find((r) => rel.startsWith(r));
+        const served = MODULE_ROOTS.find((r) => rel.startsWith(r));
         if (!served) throw httpError(404, 'not found');
         await sendFile(req, res, await fileInside(path.join(root, 'node_modules', served), rel.slice(served.length)));
       } else {

@@ -78,6 +78,8 @@ export interface FaceStats {
 
 export interface TalkingFaceEventMap {
   frame: CustomEvent<FaceFrame>;
+  /** The frame put on screen (for a played source the one being heard; null: the face at rest), when it changes. */
+  display: CustomEvent<FaceFrame | null>;
   error: Event & { readonly error: FaceError; readonly message: string };
   sourcechange: CustomEvent<{ kind: SourceKind | null }>;
 }

@@ -237,9 +237,9 @@ export class TalkingFace extends EventTarget {
       // Running mean over about a second of frames.
       this.stats.synthMsPerFrame += (f.costMs - this.stats.synthMsPerFrame) * Math.min(1, 1 / this.fps);
       this.#record('delivery', 1000 * (now - f.emitted));
-      this.timeline.push({ time: f.contextTime, frame: f });
       const detail = { time: f.time, index: f.index, params: f.params, landmarks: f.landmarks, variance: f.variance, level: f.level, contextTime: f.contextTime, emitted: f.emitted };
       if (f.blendshapes) Object.assign(detail, { mouthOpen: f.mouthOpen, blendshapes: f.blendshapes, visemes: f.visemes });
+      this.timeline.push({ time: f.contextTime, frame: detail });
       this.dispatchEvent(new CustomEvent('frame', { detail }));
     }
   }
@@ -380,6 +380,7 @@ export class TalkingFace extends EventTarget {
     this.resizeObserver.observe(this.canvas);
     this.addEventListener('sourcechange', () => { this.needsDraw = true; });
     let dpr = globalThis.devicePixelRatio;
+    let shown = null;  // the frame on screen (null: the neutral face)
     const tick = () => {
       if (this.disposed) return;
       this.raf = requestAnimationFrame(tick);
@@ -393,7 +394,12 @@ export class TalkingFace extends EventTarget {
       }
       if (!this.source && !this.needsDraw) return;
       this.needsDraw = false;
-      const { params, landmarks } = (this.source && this.#due())?.frame ?? this.neutral;
+      const due = (this.source && this.#due())?.frame ?? null;
+      if (due !== shown) {
+        shown = due;
+        this.dispatchEvent(new CustomEvent('display', { detail: due }));
+      }
+      const { params, landmarks } = due ?? this.neutral;
       const t0 = performance.now();
       this.renderer.draw(params, landmarks);
       renderTotal += performance.now() - t0;

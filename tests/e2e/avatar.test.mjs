@@ -37,12 +37,13 @@ after(async () => {
   await server?.close();
 });
 
-async function openAvatarPage(query = '') {
-  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+async function openAvatarPage(query = '', viewport = { width: 1200, height: 900 }) {
+  const page = await browser.newPage({ viewport });
   const errors = collectErrors(page);
   await page.goto(`${server.url}/web/demo/avatar.html${query}`);
   await page.locator('#samples button').first().waitFor();
-  await page.waitForFunction(() => 'jawOpen' in (window.__avatar?.influences() ?? {}), null, { timeout: 30000 });
+  // TalkingHead compiles its shaders in software WebGL: 15-20 s here.
+  await page.waitForFunction(() => 'jawOpen' in (window.__avatar?.influences() ?? {}), null, { timeout: 60000 });
   return { page, errors };
 }
 
@@ -112,6 +113,26 @@ test('a sample sentence opens and closes the 3D head\'s jaw', async (t) => {
   console.log(`jawOpen against the audio's level: r = ${r.toFixed(2)} with the face ${10 * lag} ms behind the player's clock, over ${jaw.length} samples (r at 0 ms ${byLag[0].toFixed(2)})`);
   assert.ok(r > MIN_ENVELOPE_CORR, `jawOpen against the audio's level: r = ${r.toFixed(2)} (more than ${MIN_ENVELOPE_CORR} wanted)`);
   assert.notEqual(await page.locator('#viseme').textContent(), '', 'the live figures show a viseme');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('TalkingHead draws the avatar and mouthpiece\'s adapter drives its jaw with the sentence, then hands it back', async (t) => {
+  if (skippedWithoutChannels(t)) return;
+  // A phone-sized page: software WebGL draws TalkingHead's scene at a few frames per second, fewer pixels faster.
+  const { page, errors } = await openAvatarPage('?engine=talkinghead', { width: 390, height: 844 });
+  assert.match(await page.locator('#avatar-note').textContent(), /TalkingHead shows the procedural head on a skeleton: mouthpiece drives 19 of its morph targets/);
+  assert.equal(await page.locator('#avatar').isHidden(), true, 'the three.js stage gives way');
+  // The jaw's values are the channels' (tested against the audio above); what this adds is that they
+  // reach TalkingHead's meshes, at the few frames per second software WebGL draws its scene (5-8 samples).
+  const jaw = await speakSample(page, 'avatar-talkinghead.png');
+  const range = Math.max(...jaw) - Math.min(...jaw);
+  assert.ok(jaw.length >= 5, `${jaw.length} samples`);
+  assert.ok(jaw.every((v) => v >= 0 && v <= 1), `jawOpen within [0, 1]: ${Math.min(...jaw)}..${Math.max(...jaw)}`);
+  assert.ok(range > MIN_JAW_RANGE, `jawOpen ranged ${range.toFixed(2)} under TalkingHead (more than ${MIN_JAW_RANGE} wanted)`);
+  // After the sentence the targets are TalkingHead's again (no realtime value left).
+  const left = await page.evaluate(() => Object.entries(window.__talkingHead.mtAvatar).filter(([, m]) => m.realtime !== null).map(([k]) => k));
+  assert.deepEqual(left, []);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -14,7 +14,7 @@ const pkg = JSON.parse(readFileSync(path.join(repoRoot, 'package.json'), 'utf8')
 const file = (rel) => pathToFileURL(path.join(repoRoot, rel)).href;
 
 test('the page modules resolve by short name and by their path in the package', () => {
-  for (const name of ['element', 'talking-face', 'face-metrics']) {
+  for (const name of ['element', 'talking-face', 'face-metrics', 'talkinghead']) {
     assert.equal(import.meta.resolve(`mouthpiece/${name}`), file(`web/${name}.mjs`));
     assert.equal(import.meta.resolve(`mouthpiece/web/${name}.mjs`), file(`web/${name}.mjs`));
   }
@@ -28,7 +28,7 @@ test('every target of the exports map exists, the entry points with their types'
       assert.ok(existsSync(path.join(repoRoot, t)), `${entry}: ${t} exists`);
     }
   }
-  for (const name of ['element', 'talking-face', 'face-metrics']) {
+  for (const name of ['element', 'talking-face', 'face-metrics', 'talkinghead']) {
     for (const entry of [`./${name}`, `./web/${name}.mjs`]) assert.equal(pkg.exports[entry]?.types, `./web/${name}.d.ts`, entry);
   }
   assert.equal(pkg.exports['.'].types, './web/index.d.ts');

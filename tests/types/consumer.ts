@@ -8,6 +8,7 @@ import { createSynthesizer } from 'mouthpiece';
 import { MouthpieceFaceElement } from 'mouthpiece/element';
 import { mouthOpening } from 'mouthpiece/face-metrics';
 import { FaceError, TalkingFace } from 'mouthpiece/talking-face';
+import { driveTalkingHead, talkingHeadAnimation } from 'mouthpiece/talkinghead';
 
 // The tag is registered: querySelector and createElement know its class.
 const el = document.querySelector('mouthpiece-face');
@@ -34,7 +35,7 @@ made.setAttribute('microphone', '');
 made.face?.stop();
 
 // TalkingFace on a canvas of the page's own.
-const face: TalkingFaceType = new TalkingFace(document.createElement('canvas'), { model: '/models/grid-s1.mpm' });
+const face: TalkingFaceType = new TalkingFace(document.createElement('canvas'), { model: '/models/grid-s1.mpm', face: '/faces/tutor.mpf' });
 face.addEventListener('sourcechange', (e) => { const kind: string | null = e.detail.kind; void kind; });
 face.addEventListener('error', (e) => {
   if (e.error instanceof FaceError && e.error.kind === 'microphone') console.warn(e.message);
@@ -63,3 +64,17 @@ async function offline(pcm: Float32Array): Promise<number> {
   return out.frames + frames.length + weight;
 }
 void offline;
+
+// A TalkingHead avatar driven live and from a recording.
+declare const head: { mtAvatar: Record<string, { realtime: number | null; needsUpdate: boolean }> };
+const driven = driveTalkingHead(head, face, { which: 'visemes' });
+const targets: string[] = driven.targets;
+driven.stop();
+// @ts-expect-error: 'phonemes' is not a channel kind
+driveTalkingHead(head, face, { which: 'phonemes' });
+async function recorded(pcm: Float32Array): Promise<number> {
+  const synth = await createSynthesizer({ face: new Uint8Array(0) });
+  const anim = talkingHeadAnimation(synth.synthesize(pcm, 16000), synth.avatarChannels!);
+  return anim.dt.length + targets.length;
+}
+void recorded;

@@ -1,7 +1,8 @@
 // The 3D avatar page: a TalkingFace on a small canvas turns the microphone, a
 // file or a GRID sentence into frames, and each frame's avatar channels (ARKit
 // blend shapes) drive the morph targets of a three.js head: the procedural
-// one, or the glTF avatar at ?avatar=URL.
+// one, or the glTF avatar at ?avatar=URL. With ?engine=talkinghead the
+// TalkingHead class draws the avatar instead (talkinghead-stage.mjs).
 //
 // window.__avatar (read-only, for tests and the console): influences() the
 // head's current { name: influence } of the channels, source() which avatar is
@@ -9,10 +10,10 @@
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 import { TalkingFace } from '../talking-face.mjs';
-import { FrameTimeline } from '../timeline.mjs';
 import { AvatarScene } from './avatar-scene.mjs';
 import { driveMorphTargets, matchingTargets, readInfluences } from './morph-targets.mjs';
 import { createBody, createProceduralHead } from './procedural-head.mjs';
+import { talkingHeadStage } from './talkinghead-stage.mjs';
 import { acceptFiles, listSamples, speechPlayer } from './sources.mjs';
 
 const $ = (id) => document.getElementById(id);
@@ -35,12 +36,24 @@ face.addEventListener('error', (e) => showBanner(e.message));
 
 // --- the avatar ------------------------------------------------------------------
 
-const scene = new AvatarScene($('avatar'));
-const procedural = createProceduralHead();
-let avatar = { root: procedural, source: 'procedural' };
-scene.show(procedural, { extras: [createBody()] });
+const query = new URLSearchParams(location.search);
+const avatarUrl = query.get('avatar');
+const talkingHead = query.get('engine') === 'talkinghead';
 
-const avatarUrl = new URLSearchParams(location.search).get('avatar');
+let scene = null, procedural = null, avatar = { root: null, source: null };
+if (talkingHead) {
+  $('avatar').hidden = true;
+  $('talkinghead').hidden = false;
+  face.ready.then(() => talkingHeadStage($('talkinghead'), face, avatarUrl)).then((stage) => {
+    avatar = stage;
+    showNote(`TalkingHead shows ${avatarUrl ?? 'the procedural head on a skeleton'}: mouthpiece drives ${stage.targets.length} of its morph targets.`);
+  }, (e) => showBanner(`TalkingHead could not show the avatar: ${e.message || e}`));
+} else {
+  scene = new AvatarScene($('avatar'));
+  procedural = createProceduralHead();
+  avatar = { root: procedural, source: 'procedural' };
+  scene.show(procedural, { extras: [createBody()] });
+}
 
 // The glTF at `url` in place of the procedural head, if it loads and has
 // morph targets with the channels' names; otherwise the page says why.
@@ -67,47 +80,34 @@ async function loadAvatar(url) {
 }
 
 // --- frames to morph targets ---------------------------------------------------------
-// Frames are kept on the AudioContext clock: a played source's sound is
-// delayed to meet the face, so its avatar shows the frame being heard, as
-// the 2D face does; the microphone's shows the newest.
+// The frame the 2D face shows (for a played source the one being heard, its
+// sound delayed to meet the face; for the microphone the newest) drives the head.
 
-const timeline = new FrameTimeline();
-face.addEventListener('frame', (e) => { if (e.detail.blendshapes) timeline.push({ time: e.detail.contextTime, frame: e.detail }); });
 face.addEventListener('sourcechange', (e) => {
-  timeline.clear();
   micButton.textContent = e.detail.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 });
 
-function dueFrame() {
-  const { source, latency } = face;
-  if (!source) return null;
-  if (!source.audible || !latency) return timeline.latest?.frame ?? null;
-  const heard = face.audio.ctx.currentTime - (latency.aheadMs ?? 0) / 1000;
-  return timeline.at(heard - latency.soundDelayMs / 1000)?.frame ?? null;
-}
-
-const BLINK_SECONDS = 0.16;
-let shown, rest, nextBlink = performance.now() + 2500;
-
-function tick(now) {
-  requestAnimationFrame(tick);
+let rest;
+face.addEventListener('display', ({ detail: frame }) => {
   const names = face.avatarChannels?.blendshapes;
   if (!names) return;
-  const frame = dueFrame();
-  if (frame !== shown) {
-    rest ??= new Float32Array(names.length);
-    driveMorphTargets(avatar.root, names, frame?.blendshapes ?? rest);
-    shown = frame;
-    showChannels(frame);
-    scene.requestRender();
-  }
-  // An idle blink every few seconds, so the head looks alive between sentences.
-  if (avatar.root === procedural && now >= nextBlink) {
-    const t = (now - nextBlink) / 1000 / BLINK_SECONDS;
-    procedural.blink(t < 1 ? 1 - Math.abs(2 * t - 1) : 0);
-    if (t >= 1) nextBlink = now + 2500 + 3000 * Math.random();
-    scene.requestRender();
-  }
+  showChannels(frame);
+  if (!scene) return;  // TalkingHead's adapter drives its avatar
+  rest ??= new Float32Array(names.length);
+  driveMorphTargets(avatar.root, names, frame?.blendshapes ?? rest);
+  scene.requestRender();
+});
+
+// An idle blink every few seconds, so the head looks alive between sentences.
+const BLINK_SECONDS = 0.16;
+let nextBlink = performance.now() + 2500;
+function blink(now) {
+  requestAnimationFrame(blink);
+  if (!procedural || avatar.root !== procedural || now < nextBlink) return;
+  const t = (now - nextBlink) / 1000 / BLINK_SECONDS;
+  procedural.blink(t < 1 ? 1 - Math.abs(2 * t - 1) : 0);
+  if (t >= 1) nextBlink = now + 2500 + 3000 * Math.random();
+  scene.requestRender();
 }
 
 // --- live figures ------------------------------------------------------------------------
@@ -129,7 +129,7 @@ function showChannels(frame) {
 }
 
 window.__avatar = Object.freeze({
-  influences: () => readInfluences(avatar.root, face.avatarChannels?.blendshapes ?? []),
+  influences: () => (avatar.root ? readInfluences(avatar.root, face.avatarChannels?.blendshapes ?? []) : {}),
   source: () => avatar.source,
 });
 
@@ -159,6 +159,6 @@ face.ready.then(() => {
     showNote('This model has no avatar channels (it predates their calibration), so the 3D head cannot move; ' +
       'the 2D face still speaks. A model trained by a newer mouthpiece train has them.');
   }
-  requestAnimationFrame(tick);
+  requestAnimationFrame(blink);
 }, () => { /* shown by the error event */ });
-if (avatarUrl) loadAvatar(avatarUrl);
+if (avatarUrl && !talkingHead) loadAvatar(avatarUrl);
