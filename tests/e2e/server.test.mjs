@@ -1,6 +1,6 @@
 // The demo server (tools/serve.mjs) under hostile requests: symlinks planted
-// in its roots and in its cache, path traversal, node_modules/ beyond the two
-// three.js roots, many bad clip ids at once,
+// in its roots and in its cache, path traversal, node_modules/ beyond the served
+// module roots (three.js, TalkingHead), many bad clip ids at once,
 // real ones past the transcode bound, other methods, and a failing ffmpeg
 // whose details must stay in the server's log.
 import assert from 'node:assert/strict';
@@ -33,8 +33,10 @@ function makeRoot() {
   symlinkSync('../outside', path.join(root, 'web', 'up'));
   symlinkSync('/etc/passwd', path.join(root, 'web', 'dist', 'mouthpiece.wasm'));
   symlinkSync('ok.txt', path.join(root, 'web', 'alias.txt'));  // inside the root: fine
-  // Of node_modules/, only three.js's build/ and examples/jsm/ are served.
-  for (const d of ['three/build', 'three/examples/jsm/loaders', 'playwright-core']) mkdirSync(path.join(root, 'node_modules', d), { recursive: true });
+  // Of node_modules/, only three.js's build/ and examples/jsm/ and TalkingHead's modules/ are served.
+  for (const d of ['three/build', 'three/examples/jsm/loaders', 'playwright-core', '@met4citizen/talkinghead/modules']) mkdirSync(path.join(root, 'node_modules', d), { recursive: true });
+  writeFileSync(path.join(root, 'node_modules', '@met4citizen', 'talkinghead', 'modules', 'talkinghead.mjs'), 'export class TalkingHead {}');
+  writeFileSync(path.join(root, 'node_modules', '@met4citizen', 'talkinghead', 'package.json'), '{"name": "@met4citizen/talkinghead"}');
   writeFileSync(path.join(root, 'node_modules', 'three', 'build', 'three.module.js'), 'export const REVISION = "test";');
   writeFileSync(path.join(root, 'node_modules', 'three', 'examples', 'jsm', 'loaders', 'GLTFLoader.js'), 'export class GLTFLoader {}');
   writeFileSync(path.join(root, 'node_modules', 'three', 'package.json'), '{"name": "three"}');
@@ -85,12 +87,14 @@ test('path traversal, encoded or not, stays inside the roots', async () => {
   }
 });
 
-test('of node_modules/ only three/build/ and three/examples/jsm/ are served', async () => {
+test('of node_modules/ only three/build/, three/examples/jsm/ and TalkingHead\'s modules/ are served', async () => {
   const module = await get('/node_modules/three/build/three.module.js');
   assert.equal(module.status, 200);
   assert.match(module.headers.get('content-type'), /^text\/javascript/);
   assert.equal((await get('/node_modules/three/examples/jsm/loaders/GLTFLoader.js')).text, 'export class GLTFLoader {}');
+  assert.equal((await get('/node_modules/@met4citizen/talkinghead/modules/talkinghead.mjs')).text, 'export class TalkingHead {}');
   for (const p of ['/node_modules/playwright-core/package.json', '/node_modules/three/package.json', '/node_modules/three/',
+                   '/node_modules/@met4citizen/talkinghead/package.json', '/node_modules/@met4citizen/talkinghead/modules/..%2fpackage.json',
                    '/node_modules/three/build/passwd.js', '/node_modules/three/build/up/package.json',
                    '/node_modules/three/build/..%2f..%2fplaywright-core/package.json', '/node_modules/three/build/%2e%2e/package.json',
                    '/node_modules/three%2fbuild%2f..%2fpackage.json', '/node_modules/three/examples/jsm/..%2f..%2fpackage.json']) {
