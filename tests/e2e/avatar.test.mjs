@@ -137,6 +137,23 @@ test('TalkingHead draws the avatar and mouthpiece\'s adapter drives its jaw with
   await page.close();
 });
 
+test('on a phone, tapping a sample below the head brings the head back into view', async (t) => {
+  if (skippedWithoutChannels(t)) return;
+  const { page, errors } = await openAvatarPage('', { width: 390, height: 844 });
+  const sample = page.locator('#samples button').nth(2);
+  await sample.scrollIntoViewIfNeeded();
+  const top = () => page.evaluate(() => document.getElementById('avatar').getBoundingClientRect().top);
+  assert.ok(await top() < 0, 'the head has scrolled out of view above the samples');
+  await sample.click();
+  await page.waitForFunction(() => {
+    const r = document.getElementById('avatar').getBoundingClientRect();
+    return r.top >= -1 && r.bottom <= innerHeight + 1;
+  }, null, { timeout: 10000 });
+  await page.screenshot({ path: artifact('avatar-phone-sample.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // The procedural head as a .glb, its morph targets named JawOpen, MouthClose, ... (exporters vary in case).
 async function exportedHead(page) {
   const bytes = await page.evaluate(async () => {

@@ -20,6 +20,7 @@
 #include "synth/synthesizer.hpp"
 #include "test_paths.hpp"
 #include "train/viseme_labels.hpp"
+#include "viseme_test_util.hpp"
 
 using namespace mp;
 using synth::AvatarFrame;
@@ -28,14 +29,9 @@ namespace {
 
 Eigen::MatrixXf tracked(const std::string& id) { return io::readLandmarksCsv(test::fixture("aam/" + id + ".csv")); }
 
-const train::Pronunciations& dictionary() {
-    static const auto d = train::Pronunciations::load(train::kDebianCmuDictionary);
-    return d;
-}
-
 std::vector<int> labels(const std::string& id, long frames) {
     return train::visemeLabels(train::readWordAlignment(test::sharedDir() + "/data/grid-s1/align/" + id + ".align"),
-                               dictionary(), frames, 25.0);
+                               test::cmuDictionary(), frames, 25.0);
 }
 
 // From a training clip's tracked face (bbaf2n is in models/splits/train.txt).

@@ -9,15 +9,11 @@
 #include "synth/avatar.hpp"
 #include "test_paths.hpp"
 #include "train/viseme_labels.hpp"
+#include "viseme_test_util.hpp"
 
 using namespace mp;
 
 namespace {
-
-const train::Pronunciations& dictionary() {
-    static const auto d = train::Pronunciations::load(train::kDebianCmuDictionary);
-    return d;
-}
 
 std::vector<std::string> names(const std::vector<int>& labels) {
     std::vector<std::string> out;
@@ -33,7 +29,7 @@ TEST(VisemeLabels, FramesOfARealClipAsWorkedOutByHand) {
     ASSERT_EQ(words.size(), 8u);
     EXPECT_DOUBLE_EQ(words[1].start, 0.95);
     EXPECT_EQ(words[1].word, "bin");
-    const std::vector<int> labels = train::visemeLabels(words, dictionary(), 75, 25.0);
+    const std::vector<int> labels = train::visemeLabels(words, test::cmuDictionary(), 75, 25.0);
     ASSERT_EQ(labels.size(), 75u);
     // Frame centres 0.94 ... 1.18 s; "bin" shares its 0.23 s as 1 : 2 : 1 (a vowel counts double).
     const std::vector<int> frames(labels.begin() + 23, labels.begin() + 30);
@@ -42,12 +38,12 @@ TEST(VisemeLabels, FramesOfARealClipAsWorkedOutByHand) {
 }
 
 TEST(VisemeLabels, LettersAreTheirNamesAndHhTakesTheNextPhonesViseme) {
-    ASSERT_NE(dictionary().find("A"), nullptr);
-    EXPECT_EQ(*dictionary().find("A"), (std::vector<std::string>{"EY"}));  // not the article's AH
-    EXPECT_EQ(*dictionary().find("h"), (std::vector<std::string>{"EY", "CH"}));
+    ASSERT_NE(test::cmuDictionary().find("A"), nullptr);
+    EXPECT_EQ(*test::cmuDictionary().find("A"), (std::vector<std::string>{"EY"}));  // not the article's AH
+    EXPECT_EQ(*test::cmuDictionary().find("h"), (std::vector<std::string>{"EY", "CH"}));
     // "how" (HH AW) over frame centres 0.02 ... 0.26 s, then silence.
     const std::vector<train::WordSpan> how = {{0.0, 0.3, "how"}};
-    EXPECT_EQ(names(train::visemeLabels(how, dictionary(), 9, 25.0)),
+    EXPECT_EQ(names(train::visemeLabels(how, test::cmuDictionary(), 9, 25.0)),
               (std::vector<std::string>{"aa", "aa", "aa", "aa", "aa", "aa", "aa", "sil", "sil"}));
 }
 
@@ -55,7 +51,7 @@ TEST(VisemeLabels, WhatCannotBeLabelledIsAnErrorNamingIt) {
     EXPECT_THROW(train::visemeOfPhone("QX"), std::invalid_argument);
     const std::vector<train::WordSpan> unknown = {{0.0, 0.3, "mouthpiecery"}};
     try {
-        train::visemeLabels(unknown, dictionary(), 10, 25.0);
+        train::visemeLabels(unknown, test::cmuDictionary(), 10, 25.0);
         FAIL() << "no error";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("mouthpiecery"), std::string::npos) << e.what();

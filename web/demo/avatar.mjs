@@ -137,9 +137,17 @@ window.__avatar = Object.freeze({
 
 const speech = speechPlayer(() => face, $('player'), $('status'), showBanner);
 
+// On a phone the head is above the sample list: bring it back into view to watch it speak.
+function showStage() {
+  const head = $(talkingHead ? 'talkinghead' : 'avatar');
+  const box = head.getBoundingClientRect();
+  if (box.top < 0 || box.bottom > innerHeight) head.scrollIntoView({ block: 'start' });
+}
+
 function play(url, label) {
   hideBanner();
   $('player-box').hidden = false;
+  showStage();
   return speech.play(url, label);
 }
 
