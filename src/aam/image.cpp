@@ -37,13 +37,24 @@ void requireSize(const Image& img, int w, int h, const std::string& what) {
                                     " but " + std::to_string(w) + "x" + std::to_string(h) + " RGB was expected");
 }
 
+namespace {
+void appendBytes(void* ctx, void* data, int size) {
+    auto* v = static_cast<std::vector<uint8_t>*>(ctx);
+    v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+}
+}  // namespace
+
+std::vector<uint8_t> encodeJpeg(const Image& img, int quality) {
+    std::vector<uint8_t> out;
+    if (quality < 1 || quality > 100) throw std::invalid_argument("encodeJpeg: quality must be 1..100");
+    if (!stbi_write_jpg_to_func(appendBytes, &out, img.width, img.height, 3, img.rgb.data(), quality))
+        throw std::runtime_error("JPEG encoding failed");
+    return out;
+}
+
 std::vector<uint8_t> encodePng(const Image& img) {
     std::vector<uint8_t> out;
-    const auto append = [](void* ctx, void* data, int size) {
-        auto* v = static_cast<std::vector<uint8_t>*>(ctx);
-        v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
-    };
-    if (!stbi_write_png_to_func(append, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
+    if (!stbi_write_png_to_func(appendBytes, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
         throw std::runtime_error("PNG encoding failed");
     return out;
 }

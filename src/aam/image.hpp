@@ -22,6 +22,7 @@ void requireSize(const Image& img, int w, int h, const std::string& what);
 
 // PNG bytes of an image and back (stb); decode throws std::runtime_error on bad data.
 std::vector<uint8_t> encodePng(const Image& img);
+std::vector<uint8_t> encodeJpeg(const Image& img, int quality);  // quality 1..100
 Image decodeImage(const uint8_t* data, size_t size);
 // The size an encoded image declares in its header, without decoding it; false if it is no image.
 bool imageSize(const uint8_t* data, size_t size, int& width, int& height);

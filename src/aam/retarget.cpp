@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 namespace mp::aam {
 
 namespace {
@@ -103,10 +105,51 @@ std::vector<float> mouthMask(const PiecewiseAffineWarp& warp) {
     return mask;
 }
 
+// The mouth region's own appearance: texture (rows where mask > 0) regressed
+// on the mouth's points over the person's frames; returns the region's mean
+// texture at `shape` and the map from mouth-point offsets to texture, both
+// over all texture rows (zero outside the region).
+struct MouthRegression {
+    Eigen::VectorXf meanTexture;  // at the frames' mean mouth shape
+    Eigen::VectorXf meanShape;    // 40 mouth coordinates, in the photo's frame
+    Eigen::MatrixXf map;          // textureSize x 40
+};
+
+MouthRegression regressMouth(const PiecewiseAffineWarp& warp, const std::vector<float>& mask, const Shape& landmarks,
+                             const std::vector<FaceFrame>& frames, float ridge) {
+    constexpr int kMouthCoords = 2 * (kPoints - kMouthFirst);
+    const Eigen::Index K = Eigen::Index(frames.size()), T = warp.textureSize();
+    Eigen::MatrixXf X(K, kMouthCoords), Y(K, T);
+    const Shape stable = points(landmarks, kStableFirst, kStableEnd);
+    for (Eigen::Index k = 0; k < K; ++k) {
+        const FaceFrame& f = frames[size_t(k)];
+        if (f.landmarks.size() != 2 * kPoints || !f.landmarks.allFinite() || f.image.empty())
+            throw std::invalid_argument("retarget: mouth frame " + std::to_string(k) + " has no 68 finite landmarks");
+        const Similarity toPhoto = alignSimilarity(points(f.landmarks, kStableFirst, kStableEnd), stable);
+        X.row(k) = toPhoto.apply(f.landmarks).tail(kMouthCoords).transpose();
+        Eigen::VectorXf t(T);
+        warp.sample(f.image, f.landmarks, t.data());
+        Y.row(k) = t.transpose();
+    }
+    MouthRegression r;
+    r.meanShape = X.colwise().mean().transpose();
+    r.meanTexture = Y.colwise().mean().transpose();
+    X.rowwise() -= r.meanShape.transpose();
+    Y.rowwise() -= r.meanTexture.transpose();
+    for (int i = 0; i < warp.pixelCount(); ++i)
+        if (mask[size_t(i)] <= 0) Y.middleCols(3 * i, 3).setZero();
+    // Ridge: (X'X + lambda I)^-1 X'Y, lambda in units of the mean variance per coordinate.
+    Eigen::MatrixXd G = (X.transpose() * X).cast<double>();
+    const double lambda = ridge * G.trace() / kMouthCoords;
+    G.diagonal().array() += std::max(lambda, 1e-9);
+    r.map = (G.ldlt().solve((X.transpose() * Y).cast<double>())).transpose().cast<float>();
+    return r;
+}
+
 }  // namespace
 
 AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Image& photo, const Shape& landmarks,
-                  const RetargetOptions& options) {
+                  const RetargetOptions& options, const std::vector<FaceFrame>& mouthFrames) {
     const AamModel::Parts& S = source.parts();
     if (source.pointCount() != kPoints)
         throw std::invalid_argument("retarget: the source AAM has " + std::to_string(source.pointCount()) +
@@ -118,6 +161,9 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
                                     " parameters, the AAM " + std::to_string(source.paramCount()));
     if (photo.empty()) throw std::invalid_argument("retarget: empty photo");
     if (!(options.maxTextureScale >= 1)) throw std::invalid_argument("retarget: maxTextureScale must be at least 1");
+    if (!mouthFrames.empty() && mouthFrames.size() < kMinMouthFrames)
+        throw std::invalid_argument("retarget: " + std::to_string(mouthFrames.size()) + " mouth frames, at least " +
+                                    std::to_string(kMinMouthFrames) + " needed");
 
     // Shape: the source's motion from its rest face, aligned onto the photo's face.
     const Shape restShape = source.shapeFromParams(rest);
@@ -146,19 +192,37 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
 
     Eigen::VectorXf photoTexture(warp.textureSize());
     warp.sample(photo, landmarks, photoTexture.data());
-    const Eigen::VectorXf sourceRest = resample.apply(source.textureFromParams(rest));
-    std::array<double, 3> photoSum{}, sourceSum{};
-    for (int i = 0; i < warp.pixelCount(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            photoSum[c] += mask[size_t(i)] * photoTexture[3 * i + c];
-            sourceSum[c] += mask[size_t(i)] * sourceRest[3 * i + c];
-        }
-    Eigen::MatrixXf textureBasis = resample.apply(S.textureBasis);
-    for (int i = 0; i < warp.pixelCount(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            const double gain = sourceSum[c] > 1e-6 ? photoSum[c] / sourceSum[c] : 1.0;
-            textureBasis.row(3 * i + c) *= float(mask[size_t(i)] * gain);
-        }
+    Eigen::MatrixXf textureBasis;
+    Eigen::VectorXf restTexture = photoTexture;  // the texture at the rest parameters
+    if (mouthFrames.empty()) {
+        // The source's appearance changes, colour-matched.
+        const Eigen::VectorXf sourceRest = resample.apply(source.textureFromParams(rest));
+        std::array<double, 3> photoSum{}, sourceSum{};
+        for (int i = 0; i < warp.pixelCount(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                photoSum[c] += mask[size_t(i)] * photoTexture[3 * i + c];
+                sourceSum[c] += mask[size_t(i)] * sourceRest[3 * i + c];
+            }
+        // One gain for all three channels (the ratio of the regions' brightness):
+        // per channel, a photo's colour cast (a blue backdrop's) would tint the teeth.
+        const double photoLevel = photoSum[0] + photoSum[1] + photoSum[2], sourceLevel = sourceSum[0] + sourceSum[1] + sourceSum[2];
+        const double gain = sourceLevel > 1e-6 ? photoLevel / sourceLevel : 1.0;
+        textureBasis = resample.apply(S.textureBasis);
+        for (int i = 0; i < warp.pixelCount(); ++i)
+            for (int c = 0; c < 3; ++c) textureBasis.row(3 * i + c) *= float(mask[size_t(i)] * gain);
+    } else {
+        // The person's own: the regression at the retargeted mouth, blended into the photo by the mask.
+        const MouthRegression own = regressMouth(warp, mask, landmarks, mouthFrames, options.ridge);
+        const Eigen::Index mouth = 2 * kMouthFirst, coords = 2 * (kPoints - kMouthFirst);
+        textureBasis = own.map * shapeBasis.middleRows(mouth, coords);
+        const Eigen::VectorXf atRest = own.meanTexture + own.map * (landmarks.segment(mouth, coords) - own.meanShape);
+        for (int i = 0; i < warp.pixelCount(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const float m = mask[size_t(i)];
+                restTexture[3 * i + c] = (1 - m) * photoTexture[3 * i + c] + m * atRest[3 * i + c];
+                textureBasis.row(3 * i + c) *= m;
+            }
+    }
 
     AamModel::Parts F;
     F.frameWidth = photo.width;
@@ -167,7 +231,7 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
     F.meanShape = landmarks - shapeBasis * rest;
     F.shapeBasis = std::move(shapeBasis);
     F.triangles = S.triangles;
-    F.meanTexture = photoTexture - textureBasis * rest;
+    F.meanTexture = restTexture - textureBasis * rest;
     F.textureBasis = std::move(textureBasis);
     F.warp = std::move(warp);
     F.paramVariance = S.paramVariance;

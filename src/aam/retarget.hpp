@@ -21,7 +21,14 @@
 // The texture frame is the source's scaled up to the photo's resolution (so
 // the mouth interior's triangles keep the source's open-mouth area instead
 // of the photo's closed lips), at most kMaxTextureScale times.
+//
+// Given frames of the same person speaking (from a video), the mouth region
+// is instead their own appearance: a ridge regression of the region's
+// texture on the mouth's 20 points over those frames (each aligned to the
+// photo on the brows, eyes and nose), applied to the retargeted shape, so
+// the teeth, tongue and lips are theirs.
 #include <Eigen/Core>
+#include <vector>
 
 #include "aam/image.hpp"
 #include "aam/model.hpp"
@@ -31,12 +38,22 @@ namespace mp::aam {
 
 struct RetargetOptions {
     float maxTextureScale = 3;  // the texture frame's size over the source's, at most
+    float ridge = 0.1f;         // the regression's penalty, in units of the mouth shapes' mean variance
+};
+
+constexpr size_t kMinMouthFrames = 8;  // the fewest frames of the person's own mouth retarget takes
+
+// A frame of the person: the picture and its 68 landmarks in its pixels.
+struct FaceFrame {
+    Image image;
+    Shape landmarks;
 };
 
 // Throws std::invalid_argument if the landmarks are not the source's point
 // count, are not finite or degenerate (eyes at one place), or `rest` is not
 // the source's parameter count.
+// `mouthFrames` (at least 8, or none): the person speaking, for their own mouth.
 AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Image& photo, const Shape& landmarks,
-                  const RetargetOptions& options = {});
+                  const RetargetOptions& options = {}, const std::vector<FaceFrame>& mouthFrames = {});
 
 }  // namespace mp::aam

@@ -59,32 +59,40 @@ std::string refusal(const Eigen::VectorXf& lm, int width, int height) {
     return {};
 }
 
-// The face with room around it (hair above, neck below), at most kFaceSide pixels on its long side.
-synth::Face cropped(const aam::Image& img, const Eigen::VectorXf& lm) {
+// The landmarks' box grown by the given fractions of its size (left and
+// right, above, below), cut to the picture, then scaled to at most `side`
+// pixels on its long side; the landmarks follow.
+aam::FaceFrame cropped(const aam::Image& img, const Eigen::VectorXf& lm, float across, float above, float below, int side) {
     const auto p = Eigen::Map<const Eigen::Matrix2Xf>(lm.data(), 2, 68);
     const Eigen::Vector2f lo = p.rowwise().minCoeff(), hi = p.rowwise().maxCoeff(), size = hi - lo;
-    const int x0 = std::max(0, int(std::floor(lo.x() - 0.6f * size.x())));
-    const int x1 = std::min(img.width, int(std::ceil(hi.x() + 0.6f * size.x())));  // landmarks stay inside: see refusal
-    const int y0 = std::max(0, int(std::floor(lo.y() - 0.8f * size.y())));
-    const int y1 = std::min(img.height, int(std::ceil(hi.y() + 0.4f * size.y())));
-    synth::Face face;
-    face.image = aam::crop(img, x0, y0, x1 - x0, y1 - y0);
-    face.landmarks = lm;
-    for (int i = 0; i < 68; ++i) face.landmarks[2 * i] -= float(x0), face.landmarks[2 * i + 1] -= float(y0);
-    const int side = std::max(face.image.width, face.image.height);
-    if (side > kFaceSide) {
-        const double s = double(kFaceSide) / side;
-        const int w = std::max(1, int(std::lround(face.image.width * s))), h = std::max(1, int(std::lround(face.image.height * s)));
-        const float sx = float(w) / float(face.image.width), sy = float(h) / float(face.image.height);
-        face.image = aam::resized(face.image, w, h);
+    const int x0 = std::max(0, int(std::floor(lo.x() - across * size.x())));
+    const int x1 = std::min(img.width, int(std::ceil(hi.x() + across * size.x())));  // landmarks stay inside: see refusal
+    const int y0 = std::max(0, int(std::floor(lo.y() - above * size.y())));
+    const int y1 = std::min(img.height, int(std::ceil(hi.y() + below * size.y())));
+    aam::FaceFrame f{aam::crop(img, x0, y0, x1 - x0, y1 - y0), lm};
+    for (int i = 0; i < 68; ++i) f.landmarks[2 * i] -= float(x0), f.landmarks[2 * i + 1] -= float(y0);
+    const int longest = std::max(f.image.width, f.image.height);
+    if (longest > side) {
+        const double s = double(side) / longest;
+        const int w = std::max(1, int(std::lround(f.image.width * s))), h = std::max(1, int(std::lround(f.image.height * s)));
+        const float sx = float(w) / float(f.image.width), sy = float(h) / float(f.image.height);
+        f.image = aam::resized(f.image, w, h);
         for (int i = 0; i < 68; ++i) {  // pixel centres at integers
-            face.landmarks[2 * i] = (face.landmarks[2 * i] + 0.5f) * sx - 0.5f;
-            face.landmarks[2 * i + 1] = (face.landmarks[2 * i + 1] + 0.5f) * sy - 0.5f;
+            f.landmarks[2 * i] = (f.landmarks[2 * i] + 0.5f) * sx - 0.5f;
+            f.landmarks[2 * i + 1] = (f.landmarks[2 * i + 1] + 0.5f) * sy - 0.5f;
         }
     }
-    // Even sides: H.264 (yuv420p) renders need them.
-    if (face.image.width % 2 || face.image.height % 2)
-        face.image = aam::crop(face.image, 0, 0, face.image.width & ~1, face.image.height & ~1);
+    return f;
+}
+
+// The face with room around it (hair above, neck below), at most kFaceSide
+// pixels on its long side, both sides even (H.264 renders need them).
+synth::Face restFace(const aam::Image& img, const Eigen::VectorXf& lm) {
+    aam::FaceFrame f = cropped(img, lm, 0.6f, 0.8f, 0.4f, kFaceSide);
+    if (f.image.width % 2 || f.image.height % 2) f.image = aam::crop(f.image, 0, 0, f.image.width & ~1, f.image.height & ~1);
+    synth::Face face;
+    face.image = std::move(f.image);
+    face.landmarks = std::move(f.landmarks);
     return face;
 }
 
@@ -101,7 +109,8 @@ std::string FaceReport::summary() const {
     for (const auto& n : notes) s += n + "\n";
     if (kind == "video")
         s += std::to_string(framesWithFace) + " of " + std::to_string(frames) + " frames with a usable face; the face is frame " +
-             std::to_string(chosenFrame) + " (lips most nearly closed)";
+             std::to_string(chosenFrame) + " (lips most nearly closed), its mouth from " + std::to_string(mouthFrames) +
+             " frames" + (mouthFrames ? "" : " (too few: the model's mouth is drawn)");
     else
         s += "one frontal face found";
     return s;
@@ -129,7 +138,7 @@ synth::Face faceFromPhoto(const aam::Image& photo, FaceTracker& tracker, FaceRep
     if (mouthGap(faces[0]) > kOpenMouth)
         report.notes.push_back("the mouth is open in this photo: a face talks best from a photo with the lips closed "
                                "(the photo is its rest pose)");
-    synth::Face face = cropped(img, faces[0]);
+    synth::Face face = restFace(img, faces[0]);
     face.info["source"] = "photo";
     return face;
 }
@@ -143,6 +152,7 @@ synth::Face faceFromVideo(const std::string& path, FaceTracker& tracker, FaceRep
     report.frames = track.frames();
     long best = -1, gapStart = -1;
     float bestGap = std::numeric_limits<float>::infinity();
+    std::vector<std::pair<float, long>> usable;  // (mouth gap, frame)
     auto closeGap = [&](long end) {
         if (gapStart >= 0)
             report.notes.push_back("no usable face in frames " + std::to_string(gapStart) + "-" + std::to_string(end - 1));
@@ -160,7 +170,9 @@ synth::Face faceFromVideo(const std::string& path, FaceTracker& tracker, FaceRep
         }
         closeGap(t);
         ++report.framesWithFace;
-        if (const float g = mouthGap(lm); g < bestGap) bestGap = g, best = t;
+        const float g = mouthGap(lm);
+        usable.emplace_back(g, t);
+        if (g < bestGap) bestGap = g, best = t;
     }
     closeGap(track.frames());
     if (best < 0)
@@ -168,7 +180,32 @@ synth::Face faceFromVideo(const std::string& path, FaceTracker& tracker, FaceRep
                                                  : "no usable face in any of the video's " + std::to_string(track.frames()) +
                                                        " frames (" + lastRefusal + ")");
     report.chosenFrame = best;
-    synth::Face face = cropped(toImage(media::readFrame(path, best)), track.points.row(best).transpose());
+    // The mouth frames: evenly spaced ranks of the mouth's gap, closed to open.
+    std::sort(usable.begin(), usable.end());
+    std::vector<long> keep;
+    const size_t n = std::min(usable.size(), size_t(kMouthFrames));
+    if (n >= aam::kMinMouthFrames)
+        for (size_t k = 0; k < n; ++k) keep.push_back(usable[k * (usable.size() - 1) / std::max<size_t>(1, n - 1)].second);
+    std::sort(keep.begin(), keep.end());
+    keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+    synth::Face face;
+    media::VideoReader video(path);
+    media::RgbFrame frame;
+    size_t next = 0;
+    for (long t = 0; video.next(frame) && t <= std::max(best, keep.empty() ? 0L : keep.back()); ++t) {
+        if (t == best) {
+            const synth::Face rest = restFace(toImage(frame), track.points.row(t).transpose());
+            face.image = rest.image;
+            face.landmarks = rest.landmarks;
+        }
+        if (next < keep.size() && keep[next] == t) {
+            face.mouthFrames.push_back(cropped(toImage(frame), track.points.row(t).transpose(), 0.1f, 0.1f, 0.1f, kMouthFrameSide));
+            ++next;
+        }
+    }
+    if (face.image.empty()) throw FaceInputError("the video ended before its frame " + std::to_string(best) + " could be read again");
+    if (!face.mouthFrames.empty() && face.mouthFrames.size() < aam::kMinMouthFrames) face.mouthFrames.clear();
+    report.mouthFrames = long(face.mouthFrames.size());
     face.info["source"] = "video";
     face.info["frame"] = std::to_string(best);
     return face;

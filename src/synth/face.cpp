@@ -1,6 +1,7 @@
 #include "synth/face.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "aam/retarget.hpp"
@@ -11,14 +12,52 @@
 namespace mp::synth {
 
 namespace {
+
 const std::string kInfo = "info/";
 constexpr int kPoints = 68;
+
+std::string framePrefix(size_t k) { return "face/mouth/" + std::to_string(k) + "/"; }
+
+// The mouth frames are JPEG: a tenth of PNG's size, and the regression they
+// feed averages over dozens of them (PNG for the photo itself, drawn as it is).
+constexpr int kMouthFrameQuality = 90;
+
+// An image (PNG or JPEG) of at most Face::kMaxSide a side, decoded.
+aam::Image readImage(const io::Container& c, const std::string& name) {
+    const std::vector<uint8_t>& png = c.bytes(name);
+    int w = 0, h = 0;
+    if (!aam::imageSize(png.data(), png.size(), w, h)) throw io::FormatError(name + ": not an image");
+    if (w < 16 || h < 16 || w > Face::kMaxSide || h > Face::kMaxSide)
+        throw io::FormatError(name + ": " + std::to_string(w) + "x" + std::to_string(h) + " pixels, expected 16.." +
+                              std::to_string(Face::kMaxSide) + " a side");
+    try {
+        return aam::decodeImage(png.data(), png.size());
+    } catch (const std::runtime_error& e) {
+        throw io::FormatError(name + ": " + e.what());
+    }
+}
+
+// 68 finite points inside the image.
+aam::Shape readLandmarks(const io::Container& c, const std::string& name, const aam::Image& image) {
+    const aam::Shape lm = c.vector(name);
+    if (lm.size() != 2 * kPoints || !lm.allFinite()) throw io::FormatError(name + ": expected 68 finite points");
+    for (int i = 0; i < kPoints; ++i)
+        if (lm[2 * i] < 0 || lm[2 * i] > image.width - 1 || lm[2 * i + 1] < 0 || lm[2 * i + 1] > image.height - 1)
+            throw io::FormatError(name + ": point " + std::to_string(i) + " lies outside the image");
+    return lm;
+}
+
 }  // namespace
 
 std::vector<uint8_t> Face::serialize() const {
     io::Container c(kKind, kVersion);
     c.putBytes("face/image_png", aam::encodePng(image));
     c.putVector("face/landmarks", landmarks);
+    c.setMeta("face/mouth_frames", std::to_string(mouthFrames.size()));
+    for (size_t k = 0; k < mouthFrames.size(); ++k) {
+        c.putBytes(framePrefix(k) + "image_jpeg", aam::encodeJpeg(mouthFrames[k].image, kMouthFrameQuality));
+        c.putVector(framePrefix(k) + "landmarks", mouthFrames[k].landmarks);
+    }
     for (const auto& [k, v] : info) c.setMeta(kInfo + k, v);
     return c.serialize();
 }
@@ -32,24 +71,18 @@ Face Face::fromBytes(const uint8_t* data, size_t size) {
     const io::Container c = io::Container::parse(data, size);
     c.requireKind(kKind, kVersion);
     Face f;
-    const std::vector<uint8_t>& png = c.bytes("face/image_png");
-    int w = 0, h = 0;
-    if (!aam::imageSize(png.data(), png.size(), w, h)) throw io::FormatError("face/image_png: not an image");
-    if (w < 16 || h < 16 || w > kMaxSide || h > kMaxSide)
-        throw io::FormatError("face/image_png: " + std::to_string(w) + "x" + std::to_string(h) +
-                              " pixels, expected 16.." + std::to_string(kMaxSide) + " a side");
-    try {
-        f.image = aam::decodeImage(png.data(), png.size());
-    } catch (const std::runtime_error& e) {
-        throw io::FormatError(std::string("face/image_png: ") + e.what());
+    f.image = readImage(c, "face/image_png");
+    f.landmarks = readLandmarks(c, "face/landmarks", f.image);
+    const double frames = c.hasMeta("face/mouth_frames") ? c.metaNumber("face/mouth_frames") : 0;
+    if (!(frames == 0 || (frames >= aam::kMinMouthFrames && frames <= kMaxMouthFrames)) || frames != std::floor(frames))
+        throw io::FormatError("face/mouth_frames: expected 0 or a whole number in " + std::to_string(aam::kMinMouthFrames) +
+                              ".." + std::to_string(kMaxMouthFrames));
+    for (size_t k = 0; k < size_t(frames); ++k) {
+        aam::FaceFrame m;
+        m.image = readImage(c, framePrefix(k) + "image_jpeg");
+        m.landmarks = readLandmarks(c, framePrefix(k) + "landmarks", m.image);
+        f.mouthFrames.push_back(std::move(m));
     }
-    f.landmarks = c.vector("face/landmarks");
-    if (f.landmarks.size() != 2 * kPoints || !f.landmarks.allFinite())
-        throw io::FormatError("face/landmarks: expected 68 finite points");
-    for (int i = 0; i < kPoints; ++i)
-        if (f.landmarks[2 * i] < 0 || f.landmarks[2 * i] > w - 1 || f.landmarks[2 * i + 1] < 0 ||
-            f.landmarks[2 * i + 1] > h - 1)
-            throw io::FormatError("face/landmarks: point " + std::to_string(i) + " lies outside the image");
     for (const auto& [k, v] : c.allMeta())
         if (k.rfind(kInfo, 0) == 0) f.info[k.substr(kInfo.size())] = v;
     return f;
@@ -75,7 +108,7 @@ Eigen::VectorXf restParams(const Model& model) {
 
 void attachFace(Model& model, const Face& face) {
     model.drawnFace.reset();  // the rest face is the model's own speaker's
-    model.drawnFace = aam::retarget(model.aam, restParams(model), face.image, face.landmarks);
+    model.drawnFace = aam::retarget(model.aam, restParams(model), face.image, face.landmarks, {}, face.mouthFrames);
 }
 
 }  // namespace mp::synth

@@ -1,7 +1,8 @@
 #pragma once
 // A face to draw instead of the model's own speaker (.mpf): a photo of a
 // person at rest (mouth closed or slightly open) and its 68 landmarks, made
-// by `mouthpiece face` from a photo or a video. Any model's speech motion is
+// by `mouthpiece face` from a photo or a video; from a video also frames of
+// the person speaking (cropped to the mouth), whose own mouth is then drawn. Any model's speech motion is
 // carried onto it when it is attached (aam/retarget.hpp), so one face file
 // serves every model and one model every face.
 #include <cstdint>
@@ -13,6 +14,7 @@
 
 #include "aam/image.hpp"
 #include "aam/model.hpp"
+#include "aam/retarget.hpp"
 #include "aam/shape.hpp"
 #include "synth/model.hpp"
 
@@ -22,9 +24,11 @@ struct Face {
     static constexpr const char* kKind = "mouthpiece-face";
     static constexpr uint32_t kVersion = 1;
     static constexpr int kMaxSide = 2048;  // pixels; `mouthpiece face` crops and scales to far less
+    static constexpr int kMaxMouthFrames = 256;
 
     aam::Image image;
     aam::Shape landmarks;  // 68 points in image pixels
+    std::vector<aam::FaceFrame> mouthFrames;  // none, or at least 8 (aam/retarget.hpp)
     // Free-form provenance kept in the file's metadata under "info/" (source, frame, attribution).
     std::map<std::string, std::string> info;
 

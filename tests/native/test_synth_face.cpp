@@ -75,6 +75,15 @@ TEST(Face, FromAVideoTakesTheFrameWithTheLipsMostNearlyClosed) {
     open.minCoeff(&least);
     EXPECT_EQ(report.chosenFrame, least);
     EXPECT_EQ(f.info.at("frame"), std::to_string(least));
+    // The person's own mouth from frames spread from closed to open: all 75 of this clip hold
+    // more than kMouthFrames, so that many, the most closed and the most open among them.
+    EXPECT_EQ(long(f.mouthFrames.size()), face::kMouthFrames);
+    EXPECT_EQ(report.mouthFrames, face::kMouthFrames);
+    auto gap = [](const aam::Shape& lm) { return eval::mouthOpening(lm.transpose().cast<double>())[0]; };
+    double lo = 1e9, hi = -1e9;
+    for (const auto& m : f.mouthFrames) lo = std::min(lo, gap(m.landmarks)), hi = std::max(hi, gap(m.landmarks));
+    EXPECT_NEAR(lo, open.minCoeff(), 1e-4);
+    EXPECT_NEAR(hi, open.maxCoeff(), 1e-4);
     EXPECT_EQ(f.image.width % 2, 0);
     EXPECT_EQ(f.image.height % 2, 0);
 }
@@ -134,6 +143,15 @@ TEST(Face, FileRoundTripsAndBadFilesAreRefused) {
     EXPECT_EQ(back.image.rgb, f.image.rgb);
     EXPECT_EQ(back.landmarks, f.landmarks);
     EXPECT_EQ(back.info, f.info);
+    ASSERT_EQ(back.mouthFrames.size(), f.mouthFrames.size());
+    // The mouth frames are kept as JPEG: close, not equal.
+    const auto& a = back.mouthFrames[7].image.rgb;
+    const auto& b = f.mouthFrames[7].image.rgb;
+    ASSERT_EQ(a.size(), b.size());
+    double diff = 0;
+    for (size_t i = 0; i < a.size(); ++i) diff += std::abs(int(a[i]) - int(b[i]));
+    EXPECT_LT(diff / double(a.size()), 3.0);
+    EXPECT_EQ(back.mouthFrames[7].landmarks, f.mouthFrames[7].landmarks);
     EXPECT_THROW(synth::Face::fromBytes(bytes.data(), bytes.size() / 2), io::FormatError);
     io::Container c = io::Container::parse(bytes.data(), bytes.size());
     Eigen::VectorXf outside = f.landmarks;
@@ -142,23 +160,46 @@ TEST(Face, FileRoundTripsAndBadFilesAreRefused) {
     const auto bad = c.serialize();
     EXPECT_NE(errorOf([&] { synth::Face::fromBytes(bad.data(), bad.size()); }).find("point 0 lies outside"),
               std::string::npos);
+    io::Container few = io::Container::parse(bytes.data(), bytes.size());
+    few.setMeta("face/mouth_frames", "3");
+    const auto fewBytes = few.serialize();
+    EXPECT_NE(errorOf([&] { synth::Face::fromBytes(fewBytes.data(), fewBytes.size()); }).find("face/mouth_frames"),
+              std::string::npos);
     io::Container wrongKind("mouthpiece-model", 2);
     const auto other = wrongKind.serialize();
     EXPECT_THROW(synth::Face::fromBytes(other.data(), other.size()), io::FormatError);
 }
 
 TEST(Face, AtTheModelsRestTheRetargetedFaceIsThePhoto) {
+    synth::Face photoOnly = videoFace();
+    photoOnly.mouthFrames.clear();
     synth::Model m = model();
-    const synth::Face& f = videoFace();
-    synth::attachFace(m, f);
+    synth::attachFace(m, photoOnly);
     const Eigen::VectorXf rest = synth::restParams(m);
-    EXPECT_LT((m.drawn().shapeFromParams(rest) - f.landmarks).cwiseAbs().maxCoeff(), 1e-2);
+    EXPECT_LT((m.drawn().shapeFromParams(rest) - photoOnly.landmarks).cwiseAbs().maxCoeff(), 1e-2);
     Eigen::VectorXf photo(m.drawn().warp().textureSize());
-    m.drawn().warp().sample(f.image, f.landmarks, photo.data());
+    m.drawn().warp().sample(photoOnly.image, photoOnly.landmarks, photo.data());
     EXPECT_LT((m.drawn().textureFromParams(rest) - photo).cwiseAbs().maxCoeff(), 0.05);
     // The face is drawn in the photo's frame, over the photo.
-    EXPECT_EQ(m.drawn().frameWidth(), f.image.width);
-    EXPECT_EQ(m.drawn().background().rgb, f.image.rgb);
+    EXPECT_EQ(m.drawn().frameWidth(), photoOnly.image.width);
+    EXPECT_EQ(m.drawn().background().rgb, photoOnly.image.rgb);
+
+    // With the person's own mouth: the same photo outside the mouth region
+    // (where the model's mouth changes nothing either), their mouth inside.
+    synth::Model own = model();
+    synth::attachFace(own, videoFace());
+    const Eigen::VectorXf ownRest = own.drawn().textureFromParams(rest);
+    const Eigen::MatrixXf& modelMouth = m.drawn().parts().textureBasis;
+    double outside = 0, inside = 0;
+    long n = 0;
+    for (Eigen::Index i = 0; i < photo.size(); ++i) {
+        const double d = std::abs(ownRest[i] - photo[i]);
+        if (modelMouth.row(i).isZero(0)) outside = std::max(outside, d);
+        else inside += d * d, ++n;
+    }
+    EXPECT_LT(outside, 0.05);
+    EXPECT_GT(n, 0);
+    EXPECT_LT(std::sqrt(inside / double(n)), 10.0) << "the own mouth at rest looks like the photo's";
 }
 
 TEST(Face, DrivenByThePersonsVoiceItsMouthFollowsTheModelAndThePersonsMouth) {

@@ -1,17 +1,25 @@
 // Your own face, measured (issue 14's must-show): self-reenactment on clips
-// of people the model never saw. Per clip, a face is made from the clip (its
-// video: the frame with the lips most nearly closed; or one middle frame as
-// a photo), driven by the clip's own audio with the model, and compared with
-// the person's real frames: the mouth-opening correlation of the drawn shape
-// with the tracked mouth (beside the audio's energy envelope), and PSNR and
-// SSIM of the synthesised face texture against the real frame's, both in the
-// face's texture frame (the real frame sampled under its tracked landmarks),
-// so head motion, which the model does not predict, is left out.
-// With --grid, the faces of the first clips and the middle frame of the
-// last as a photo, driven by one sentence, as an image grid.
+// of people the model never saw. Per clip, faces are made from the clip's
+// first half only: from that video (the frame with the lips most nearly
+// closed, and the person's own mouth from its frames), the same without the
+// own mouth (the model's mouth, colour-matched), and from one of its frames
+// as a photo. Each is driven by the clip's own audio with the model and
+// compared with the person's real frames of the second half, which no face
+// saw: the mouth-opening correlation of the drawn shape with the tracked
+// mouth (beside the audio's energy envelope), and PSNR and SSIM of the
+// synthesised face texture against the real frame's over the face and over
+// the mouth region, in the face's texture frame (the real frame sampled
+// under its tracked landmarks), so head motion, which the model does not
+// predict, is left out.
+// With --grid, the faces of the first clips and a frame of the last as a
+// photo, driven by one sentence, as an image grid.
 //
 //   bench_face MODEL CLIP.mpg... [--grid OUT.png --audio SENTENCE]
+#include <unistd.h>
+
+#include <array>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,6 +29,7 @@
 #include "face/face_builder.hpp"
 #include "io/atomic_file.hpp"
 #include "media/audio_file.hpp"
+#include "media/subprocess.hpp"
 #include "media/video_reader.hpp"
 #include "synth/face.hpp"
 #include "synth/synthesizer.hpp"
@@ -63,42 +72,73 @@ Eigen::VectorXd energyEnvelope(const media::AudioData& a, long frames, double fp
 }
 
 struct Scores {
-    double r = 0, psnr = 0, ssim = 0;
+    double r = 0, psnr = 0, ssim = 0, mouthPsnr = 0, mouthSsim = 0;
+    void add(const Scores& o, double w) {
+        r += w * o.r, psnr += w * o.psnr, ssim += w * o.ssim, mouthPsnr += w * o.mouthPsnr, mouthSsim += w * o.mouthSsim;
+    }
 };
 
+// The texture raster's pixels within half a mouth width of the outer lips' box.
+std::vector<uint8_t> mouthRegion(const aam::PiecewiseAffineWarp& warp, const std::vector<uint8_t>& face) {
+    const aam::Shape& s = warp.frameShape();
+    float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
+    for (int i = 48; i < 60; ++i)
+        x0 = std::min(x0, s[2 * i]), x1 = std::max(x1, s[2 * i]), y0 = std::min(y0, s[2 * i + 1]), y1 = std::max(y1, s[2 * i + 1]);
+    const float m = 0.5f * (x1 - x0);
+    std::vector<uint8_t> mask(face.size(), 0);
+    for (int y = 0; y < warp.height(); ++y)
+        for (int x = 0; x < warp.width(); ++x) {
+            const size_t i = size_t(y) * warp.width() + x;
+            mask[i] = face[i] && x >= x0 - m && x <= x1 + m && y >= y0 - m && y <= y1 + m;
+        }
+    return mask;
+}
+
+// Scores of `face` driven by the clip's audio, over the video frames from `first` on.
+std::string stem(const std::string& path) {
+    const size_t slash = path.find_last_of('/') + 1;
+    return path.substr(slash, path.find_last_of('.') - slash);
+}
+
 Scores reenact(const synth::Model& base, const synth::Face& face, const std::string& clip,
-               const face::LandmarkTrack& track, const media::AudioData& audio) {
+               const face::LandmarkTrack& track, const media::AudioData& audio, long first) {
     synth::Model m = base;
     synth::attachFace(m, face);
     const synth::SynthResult r = synth::synthesize(m, audio.samples.data(), audio.samples.size(), audio.sampleRate);
     const long T = std::min<long>(track.frames(), r.frames() / 4);
-    Eigen::MatrixXf drawn(T, r.landmarks.cols());
-    for (long t = 0; t < T; ++t) drawn.row(t) = r.landmarks.row(4 * t + 2);
+    Eigen::MatrixXf drawn(T - first, r.landmarks.cols());
+    for (long t = first; t < T; ++t) drawn.row(t - first) = r.landmarks.row(4 * t + 2);
     Scores s;
-    s.r = eval::pearson(eval::mouthOpening(drawn.cast<double>()), eval::mouthOpening(track.points.topRows(T).cast<double>()));
+    s.r = eval::pearson(eval::mouthOpening(drawn.cast<double>()),
+                        eval::mouthOpening(track.points.middleRows(first, T - first).cast<double>()));
     media::VideoReader video(clip);
     media::RgbFrame f;
     const aam::PiecewiseAffineWarp& warp = m.drawn().warp();
     Eigen::VectorXf real(warp.textureSize());
     long n = 0;
     for (long t = 0; t < T && video.next(f); ++t) {
-        if (!track.points.row(t).allFinite()) continue;
+        if (t < first || !track.points.row(t).allFinite()) continue;
         warp.sample(toImage(f), track.points.row(t).transpose(), real.data());
         std::vector<uint8_t> mask;
         const aam::Image a = textureImage(warp, real, mask);
         const aam::Image b = textureImage(warp, m.drawn().textureFromParams(Eigen::VectorXf(r.params.row(4 * t + 2).transpose())), mask);
+        const std::vector<uint8_t> mouth = mouthRegion(warp, mask);
         s.psnr += aam::psnr(a, b, mask);
         s.ssim += aam::ssim(a, b, mask);
+        s.mouthPsnr += aam::psnr(a, b, mouth);
+        s.mouthSsim += aam::ssim(a, b, mouth);
         ++n;
     }
-    s.psnr /= double(std::max(1L, n));
-    s.ssim /= double(std::max(1L, n));
+    for (double* v : {&s.psnr, &s.ssim, &s.mouthPsnr, &s.mouthSsim}) *v /= double(std::max(1L, n));
     return s;
 }
 
-std::string stem(const std::string& path) {
-    const size_t slash = path.find_last_of('/') + 1;
-    return path.substr(slash, path.find_last_of('.') - slash);
+// The clip's first `seconds` as a video of its own (the faces' only source).
+std::string firstPart(const std::string& clip, double seconds, const std::string& dir) {
+    const std::string out = dir + "/" + stem(clip) + "-first.mkv";
+    media::runCapture({"ffmpeg", "-v", "error", "-y", "-nostdin", "-i", clip, "-t", std::to_string(seconds), "-an", "-c:v",
+                       "ffv1", out}, "cutting " + clip);
+    return out;
 }
 
 }  // namespace
@@ -118,33 +158,47 @@ int main(int argc, char** argv) {
     }
     const synth::Model model = synth::Model::load(argv[1]);
     face::FaceTracker tracker;
-    std::printf("%-8s %8s %6s %7s %6s   %6s %7s %6s\n", "clip", "energy r", "video r", "PSNR", "SSIM", "photo r", "PSNR",
-                "SSIM");
-    Scores meanV, meanP;
+    const std::string tmp = std::filesystem::temp_directory_path() / ("bench_face." + std::to_string(::getpid()));
+    std::filesystem::create_directories(tmp);
+    const char* kinds[] = {"video, own mouth", "video, model's mouth", "a frame as a photo"};
+    std::printf("second halves of the clips; faces made from the first halves\n");
+    std::printf("%-8s %8s | %-28s | %-28s | %-28s\n", "", "", kinds[0], kinds[1], kinds[2]);
+    std::printf("%-8s %8s", "clip", "energy r");
+    for (int k = 0; k < 3; ++k) std::printf(" | %5s %5s %5s %5s %5s", "r", "PSNR", "SSIM", "mPSNR", "mSSIM");
+    std::printf("\n");
+    std::array<Scores, 3> mean{};
     double meanE = 0;
     std::vector<synth::Face> faces;
     for (const std::string& clip : clips) {
         const face::LandmarkTrack track = tracker.track(clip);
         const media::AudioData audio = media::readAudio(clip);
+        const long half = track.frames() / 2;
         face::FaceReport report;
-        const synth::Face fromVideo = face::faceFromVideo(clip, tracker, report);
-        const synth::Face fromPhoto =
-            face::faceFromPhoto(toImage(media::readFrame(clip, track.frames() / 2)), tracker, report);
-        const Scores v = reenact(model, fromVideo, clip, track, audio), p = reenact(model, fromPhoto, clip, track, audio);
-        const double e = eval::pearson(energyEnvelope(audio, track.frames(), track.fps),
-                                       eval::mouthOpening(track.points.cast<double>()));
-        std::printf("%-8s %8.3f %6.3f %7.2f %6.3f   %6.3f %7.2f %6.3f\n", stem(clip).c_str(), e, v.r, v.psnr, v.ssim,
-                    p.r, p.psnr, p.ssim);
+        // Each face as its file keeps it (the mouth frames as JPEG).
+        const auto asSaved = [](const synth::Face& f) {
+            const std::vector<uint8_t> bytes = f.serialize();
+            return synth::Face::fromBytes(bytes.data(), bytes.size());
+        };
+        const synth::Face own = asSaved(face::faceFromVideo(firstPart(clip, half / track.fps, tmp), tracker, report));
+        synth::Face modelMouth = own;
+        modelMouth.mouthFrames.clear();
+        const synth::Face photo = asSaved(face::faceFromPhoto(toImage(media::readFrame(clip, half / 2)), tracker, report));
+        const std::array<Scores, 3> s{reenact(model, own, clip, track, audio, half), reenact(model, modelMouth, clip, track, audio, half),
+                                      reenact(model, photo, clip, track, audio, half)};
+        const Eigen::VectorXd energy = energyEnvelope(audio, track.frames(), track.fps);
+        const double e = eval::pearson(energy.tail(track.frames() - half),
+                                       eval::mouthOpening(track.points.bottomRows(track.frames() - half).cast<double>()));
+        std::printf("%-8s %8.3f", stem(clip).c_str(), e);
+        for (const Scores& x : s) std::printf(" | %5.3f %5.2f %5.3f %5.2f %5.3f", x.r, x.psnr, x.ssim, x.mouthPsnr, x.mouthSsim);
+        std::printf("\n");
         meanE += e / double(clips.size());
-        for (auto [mean, s] : {std::pair{&meanV, v}, std::pair{&meanP, p}}) {
-            mean->r += s.r / double(clips.size());
-            mean->psnr += s.psnr / double(clips.size());
-            mean->ssim += s.ssim / double(clips.size());
-        }
-        faces.push_back(clip == clips.back() ? fromPhoto : fromVideo);
+        for (int k = 0; k < 3; ++k) mean[size_t(k)].add(s[size_t(k)], 1.0 / double(clips.size()));
+        faces.push_back(clip == clips.back() ? photo : own);
     }
-    std::printf("%-8s %8.3f %6.3f %7.2f %6.3f   %6.3f %7.2f %6.3f\n", "mean", meanE, meanV.r, meanV.psnr, meanV.ssim,
-                meanP.r, meanP.psnr, meanP.ssim);
+    std::filesystem::remove_all(tmp);
+    std::printf("%-8s %8.3f", "mean", meanE);
+    for (const Scores& x : mean) std::printf(" | %5.3f %5.2f %5.3f %5.2f %5.3f", x.r, x.psnr, x.ssim, x.mouthPsnr, x.mouthSsim);
+    std::printf("\n");
 
     if (!gridPath.empty()) {
         // Rows: the first three clips' faces and the last clip's middle frame as a photo; columns: 8 moments.
