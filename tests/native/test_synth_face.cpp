@@ -136,6 +136,21 @@ TEST(Face, BadPicturesAreRefusedWithTheReason) {
               std::string::npos);
 }
 
+TEST(Face, AVideoWhoseFaceLeavesThePictureReportsTheGap) {
+    // One second of an empty blue picture, then the clip: the face enters at frame 25.
+    const std::string video = test::makeVideo(
+        "face-enters.mkv", {"-f", "lavfi", "-i", "color=c=blue:s=360x288:d=1:r=25", "-i", multi(kClip), "-filter_complex",
+                            "[0:v][1:v]concat=n=2:v=1:a=0[v]", "-map", "[v]", "-c:v", "ffv1"});
+    face::FaceReport report;
+    const synth::Face f = face::faceFromVideo(video, tracker(), report);
+    EXPECT_EQ(report.frames, 100);
+    EXPECT_EQ(report.framesWithFace, 75);
+    ASSERT_FALSE(report.notes.empty());
+    EXPECT_EQ(report.notes.front(), "no usable face in frames 0-24");
+    EXPECT_GE(report.chosenFrame, 25);
+    EXPECT_NE(report.summary().find("75 of 100 frames with a usable face"), std::string::npos) << report.summary();
+}
+
 TEST(Face, FileRoundTripsAndBadFilesAreRefused) {
     const synth::Face& f = videoFace();
     const std::vector<uint8_t> bytes = f.serialize();
