@@ -105,10 +105,9 @@ std::vector<float> mouthMask(const PiecewiseAffineWarp& warp) {
     return mask;
 }
 
-// The mouth region's own appearance: texture (rows where mask > 0) regressed
-// on the mouth's points over the person's frames; returns the region's mean
-// texture at `shape` and the map from mouth-point offsets to texture, both
-// over all texture rows (zero outside the region).
+// The mouth region's own appearance: texture regressed on the mouth's points
+// over the person's frames (aligned to the photo); the map is zero outside
+// the region (mask 0).
 struct MouthRegression {
     Eigen::VectorXf meanTexture;  // at the frames' mean mouth shape
     Eigen::VectorXf meanShape;    // 40 mouth coordinates, in the photo's frame
@@ -187,7 +186,6 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
                                    options.maxTextureScale);
     PiecewiseAffineWarp warp(scale * S.warp.frameShape(), S.triangles, int(std::ceil(scale * float(S.warp.width()))),
                              int(std::ceil(scale * float(S.warp.height()))));
-    const Resampler resample(S.warp, warp, scale);
     const std::vector<float> mask = mouthMask(warp);
 
     Eigen::VectorXf photoTexture(warp.textureSize());
@@ -195,17 +193,16 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
     Eigen::MatrixXf textureBasis;
     Eigen::VectorXf restTexture = photoTexture;  // the texture at the rest parameters
     if (mouthFrames.empty()) {
-        // The source's appearance changes, colour-matched.
+        // The source's appearance changes at the photo's brightness: one gain for
+        // all three channels (per channel, a photo's colour cast, e.g. a blue
+        // backdrop's, would tint the teeth).
+        const Resampler resample(S.warp, warp, scale);
         const Eigen::VectorXf sourceRest = resample.apply(source.textureFromParams(rest));
-        std::array<double, 3> photoSum{}, sourceSum{};
-        for (int i = 0; i < warp.pixelCount(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                photoSum[c] += mask[size_t(i)] * photoTexture[3 * i + c];
-                sourceSum[c] += mask[size_t(i)] * sourceRest[3 * i + c];
-            }
-        // One gain for all three channels (the ratio of the regions' brightness):
-        // per channel, a photo's colour cast (a blue backdrop's) would tint the teeth.
-        const double photoLevel = photoSum[0] + photoSum[1] + photoSum[2], sourceLevel = sourceSum[0] + sourceSum[1] + sourceSum[2];
+        double photoLevel = 0, sourceLevel = 0;
+        for (int i = 0; i < warp.textureSize(); ++i) {
+            photoLevel += mask[size_t(i / 3)] * photoTexture[i];
+            sourceLevel += mask[size_t(i / 3)] * sourceRest[i];
+        }
         const double gain = sourceLevel > 1e-6 ? photoLevel / sourceLevel : 1.0;
         textureBasis = resample.apply(S.textureBasis);
         for (int i = 0; i < warp.pixelCount(); ++i)

@@ -15,8 +15,9 @@
 // (the outer lips grown by half a mouth width, fading to 0 over another
 // half): the only place where the source's appearance changes (darkness,
 // teeth, tongue) are carried over; everywhere else the face is the photo's
-// own. G: per channel, the photo's lips-and-skin colour over the source's in
-// that region. Both maps are linear in c, so the result is an ordinary AAM.
+// own. G: the photo's brightness over the source's in that region (one gain
+// for the three channels). Both maps are linear in c, so the result is an
+// ordinary AAM.
 //
 // The texture frame is the source's scaled up to the photo's resolution (so
 // the mouth interior's triangles keep the source's open-mouth area instead
