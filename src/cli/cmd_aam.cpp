@@ -28,9 +28,10 @@ void writePng(const std::string& path, const aam::Image& img) {
 }
 
 void printTracking(const char* name, const face::TrackingFigures& f) {
-    std::printf("  %-10s frames %ld  landmark RMSE vs dlib %.3f px  PSNR face %.2f dB (worst %.2f)  jitter %.3f px  "
-                "median texture residual %.1f\n",
-                name, f.frames, f.landmarkRmse, f.meanPsnr, f.worstPsnr, f.jitter, f.textureResidual);
+    std::printf("  %-10s frames %ld  landmark RMSE vs dlib %.3f px  PSNR face %.2f dB (worst %.2f)  mouth at display "
+                "size %.2f dB, SSIM %.3f  jitter %.3f px  median texture residual %.1f\n",
+                name, f.frames, f.landmarkRmse, f.meanPsnr, f.worstPsnr, f.mouthPsnr, f.mouthSsim, f.jitter,
+                f.textureResidual);
 }
 
 void defineModelAndCorpus(CLI::App& app, std::string& model, std::string& corpus) {

@@ -168,11 +168,13 @@ namespace {
 struct Tally {
     long frames = 0, accelTerms = 0;
     double sqLandmark = 0, psnrSum = 0, worst = std::numeric_limits<double>::infinity(), sqAccel = 0;
+    double mouthPsnrSum = 0, mouthSsimSum = 0;
     std::vector<double> residuals;
 
     void add(const Tally& o) {
         frames += o.frames, accelTerms += o.accelTerms;
         sqLandmark += o.sqLandmark, psnrSum += o.psnrSum, sqAccel += o.sqAccel;
+        mouthPsnrSum += o.mouthPsnrSum, mouthSsimSum += o.mouthSsimSum;
         residuals.insert(residuals.end(), o.residuals.begin(), o.residuals.end());
         worst = std::min(worst, o.worst);
     }
@@ -182,6 +184,8 @@ struct Tally {
         if (!frames) return f;
         f.landmarkRmse = std::sqrt(sqLandmark / (double(frames) * points));
         f.meanPsnr = psnrSum / double(frames);
+        f.mouthPsnr = mouthPsnrSum / double(frames);
+        f.mouthSsim = mouthSsimSum / double(frames);
         f.worstPsnr = worst;
         f.jitter = accelTerms ? std::sqrt(sqAccel / double(accelTerms)) : 0;
         std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
@@ -199,6 +203,20 @@ void addJitter(const std::vector<Shape>& track, const std::vector<bool>& valid, 
     }
 }
 
+// The mouth region of a frame (the outer lips' box in `lips` grown by half a
+// mouth width) at the demo's display size.
+Image mouthAtDisplaySize(const Image& img, const Shape& lips) {
+    float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
+    for (int i = 48; i < 60; ++i) {
+        x0 = std::min(x0, lips[2 * i]), x1 = std::max(x1, lips[2 * i]);
+        y0 = std::min(y0, lips[2 * i + 1]), y1 = std::max(y1, lips[2 * i + 1]);
+    }
+    const float m = 0.5f * (x1 - x0);
+    const int left = int(std::floor(x0 - m)), top = int(std::floor(y0 - m));
+    const Image region = aam::crop(img, left, top, int(std::ceil(x1 + m)) - left, int(std::ceil(y1 + m)) - top);
+    return aam::resized(region, kDisplayScale * region.width, kDisplayScale * region.height);
+}
+
 void scoreFrame(const AamModel& model, const AamFitter& fitter, const Image& frame, const Shape& dlib,
                 FrameParams f, Tally& tally, Shape& reconstructed) {
     reconstructed = model.framedShape(f);
@@ -209,6 +227,9 @@ void scoreFrame(const AamModel& model, const AamFitter& fitter, const Image& fra
     const double p = aam::psnr(frame, drawn, coverage);
     tally.psnrSum += p;
     tally.worst = std::min(tally.worst, p);
+    const Image realMouth = mouthAtDisplaySize(frame, dlib), drawnMouth = mouthAtDisplaySize(drawn, dlib);
+    tally.mouthPsnrSum += aam::psnr(realMouth, drawnMouth);
+    tally.mouthSsimSum += aam::ssim(realMouth, drawnMouth);
     tally.residuals.push_back(fitter.residual(frame, f));
     ++tally.frames;
 }

@@ -60,7 +60,13 @@ struct TrackingFigures {
     double jitter = 0;         // px, RMS second difference of landmarks over consecutive frames
     double textureResidual = 0;  // median over frames of the mean squared normalised texture residual
                                  // (a median: a frame where dlib failed can have a residual 1e5 times the rest)
+    // The mouth region (the outer lips' box grown by half a mouth width) at the
+    // size the demo draws the face (kDisplayScale times the video's), mean over frames.
+    double mouthPsnr = 0, mouthSsim = 0;
 };
+
+// The demo draws the 360x288 GRID frame about 720 pixels wide.
+constexpr int kDisplayScale = 2;
 
 struct EvalFigures {
     TrackingFigures projection, fit;
