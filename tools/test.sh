@@ -26,4 +26,4 @@ echo "== JavaScript / WASM tests (node --test)"
 node --test tests/js/*.test.mjs
 
 echo "== end-to-end tests (node --test; the browser ones in headless Chromium)"
-node --test tests/e2e/server.test.mjs tests/e2e/renderer.test.mjs tests/e2e/demo.test.mjs tests/e2e/demo-controls.test.mjs tests/e2e/embed.test.mjs tests/e2e/latency.test.mjs tests/e2e/avatar.test.mjs
+npm run --silent test:e2e  # the list of files is package.json's
