@@ -22,7 +22,7 @@ int runFace(const FaceArgs& args) {
     synth::Face face = face::faceFromFile(args.input, tracker, report);
     face.info["input"] = args.input.substr(args.input.find_last_of('/') + 1);
     face.save(args.output);
-    std::fprintf(stderr, "%s\n%dx%d face image, eyes to mouth kept -> %s\n", report.summary().c_str(), face.image.width,
+    std::fprintf(stderr, "%s\n%dx%d face image -> %s\n", report.summary().c_str(), face.image.width,
                  face.image.height, args.output.c_str());
     return 0;
 }
