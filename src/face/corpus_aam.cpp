@@ -18,17 +18,19 @@ using aam::FrameParams;
 using aam::Image;
 using aam::Shape;
 
+Image frameImage(const media::RgbFrame& frame) {
+    Image im;
+    im.width = frame.width;
+    im.height = frame.height;
+    im.rgb = frame.rgb;
+    return im;
+}
+
 std::vector<Image> readVideoFrames(const std::string& path) {
     media::VideoReader reader(path);
     std::vector<Image> frames;
     media::RgbFrame f;
-    while (reader.next(f)) {
-        Image im;
-        im.width = f.width;
-        im.height = f.height;
-        im.rgb = std::move(f.rgb);
-        frames.push_back(std::move(im));
-    }
+    while (reader.next(f)) frames.push_back(frameImage(f));
     return frames;
 }
 

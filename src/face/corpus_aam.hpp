@@ -10,7 +10,14 @@
 #include "aam/trainer.hpp"
 #include "io/corpus.hpp"
 
+namespace mp::media {
+struct RgbFrame;
+}
+
 namespace mp::face {
+
+// A decoded video frame as an image.
+aam::Image frameImage(const media::RgbFrame& frame);
 
 // Every frame of a video; throws std::runtime_error naming the video if it cannot be read.
 std::vector<aam::Image> readVideoFrames(const std::string& path);

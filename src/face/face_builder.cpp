@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "face/corpus_aam.hpp"
 #include "host/progress.hpp"
 #include "io/atomic_file.hpp"
 #include "media/video_reader.hpp"
@@ -94,12 +95,6 @@ synth::Face restFace(const aam::Image& img, const Eigen::VectorXf& lm) {
     face.image = std::move(f.image);
     face.landmarks = std::move(f.landmarks);
     return face;
-}
-
-aam::Image toImage(const media::RgbFrame& f) {
-    aam::Image img(f.width, f.height);
-    img.rgb = f.rgb;
-    return img;
 }
 
 }  // namespace
@@ -194,12 +189,12 @@ synth::Face faceFromVideo(const std::string& path, FaceTracker& tracker, FaceRep
     size_t next = 0;
     for (long t = 0; video.next(frame) && t <= std::max(best, keep.empty() ? 0L : keep.back()); ++t) {
         if (t == best) {
-            const synth::Face rest = restFace(toImage(frame), track.points.row(t).transpose());
+            const synth::Face rest = restFace(frameImage(frame), track.points.row(t).transpose());
             face.image = rest.image;
             face.landmarks = rest.landmarks;
         }
         if (next < keep.size() && keep[next] == t) {
-            face.mouthFrames.push_back(cropped(toImage(frame), track.points.row(t).transpose(), 0.1f, 0.1f, 0.1f, kMouthFrameSide));
+            face.mouthFrames.push_back(cropped(frameImage(frame), track.points.row(t).transpose(), 0.1f, 0.1f, 0.1f, kMouthFrameSide));
             ++next;
         }
     }

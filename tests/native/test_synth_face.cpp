@@ -12,6 +12,7 @@
 
 #include "aam/image.hpp"
 #include "eval/metrics.hpp"
+#include "face/corpus_aam.hpp"
 #include "face/face_builder.hpp"
 #include "io/atomic_file.hpp"
 #include "io/container.hpp"
@@ -40,12 +41,7 @@ const synth::Model& model() {
     return m;
 }
 
-aam::Image frame(const std::string& video, long index) {
-    const media::RgbFrame f = media::readFrame(video, index);
-    aam::Image img(f.width, f.height);
-    img.rgb = f.rgb;
-    return img;
-}
+aam::Image frame(const std::string& video, long index) { return face::frameImage(media::readFrame(video, index)); }
 
 const synth::Face& videoFace() {
     static const synth::Face f = [] {

@@ -26,6 +26,7 @@
 
 #include "aam/image.hpp"
 #include "eval/metrics.hpp"
+#include "face/corpus_aam.hpp"
 #include "face/face_builder.hpp"
 #include "io/atomic_file.hpp"
 #include "media/audio_file.hpp"
@@ -37,12 +38,6 @@
 using namespace mp;
 
 namespace {
-
-aam::Image toImage(const media::RgbFrame& f) {
-    aam::Image img(f.width, f.height);
-    img.rgb = f.rgb;
-    return img;
-}
 
 // A texture (RGB over the warp's pixels) as an image of the warp's raster, and its mask.
 aam::Image textureImage(const aam::PiecewiseAffineWarp& warp, const Eigen::VectorXf& t, std::vector<uint8_t>& mask) {
@@ -118,7 +113,7 @@ Scores reenact(const synth::Model& base, const synth::Face& face, const std::str
     long n = 0;
     for (long t = 0; t < T && video.next(f); ++t) {
         if (t < first || !track.points.row(t).allFinite()) continue;
-        warp.sample(toImage(f), track.points.row(t).transpose(), real.data());
+        warp.sample(face::frameImage(f), track.points.row(t).transpose(), real.data());
         std::vector<uint8_t> mask;
         const aam::Image a = textureImage(warp, real, mask);
         const aam::Image b = textureImage(warp, m.drawn().textureFromParams(Eigen::VectorXf(r.params.row(4 * t + 2).transpose())), mask);
@@ -182,7 +177,7 @@ int main(int argc, char** argv) {
         const synth::Face own = asSaved(face::faceFromVideo(firstPart(clip, half / track.fps, tmp), tracker, report));
         synth::Face modelMouth = own;
         modelMouth.mouthFrames.clear();
-        const synth::Face photo = asSaved(face::faceFromPhoto(toImage(media::readFrame(clip, half / 2)), tracker, report));
+        const synth::Face photo = asSaved(face::faceFromPhoto(face::frameImage(media::readFrame(clip, half / 2)), tracker, report));
         const std::array<Scores, 3> s{reenact(model, own, clip, track, audio, half), reenact(model, modelMouth, clip, track, audio, half),
                                       reenact(model, photo, clip, track, audio, half)};
         const Eigen::VectorXd energy = energyEnvelope(audio, track.frames(), track.fps);
