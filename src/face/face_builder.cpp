@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "eval/metrics.hpp"
 #include "face/corpus_aam.hpp"
 #include "host/progress.hpp"
 #include "io/atomic_file.hpp"
@@ -16,7 +17,6 @@ namespace {
 
 // dlib's 68-point layout.
 constexpr int kRightEye = 36, kLeftEye = 42, kNoseTip = 30;
-constexpr int kInnerLips = 60;
 // A frontal face has its nose tip between the eyes: at most this many eye
 // distances off their midpoint (a three-quarter view is about 0.35).
 constexpr float kMaxTurn = 0.25f;
@@ -35,12 +35,8 @@ Eigen::Vector2f eyeCentre(const Eigen::VectorXf& lm, int first) {
 
 float eyeDistance(const Eigen::VectorXf& lm) { return (eyeCentre(lm, kLeftEye) - eyeCentre(lm, kRightEye)).norm(); }
 
-// The inner lips' gap in eye distances (0: closed).
-float mouthGap(const Eigen::VectorXf& lm) {
-    const float gap = ((point(lm, 61) - point(lm, 67)).norm() + (point(lm, 62) - point(lm, 66)).norm() +
-                       (point(lm, 63) - point(lm, 65)).norm()) / 3;
-    return gap / eyeDistance(lm);
-}
+// The inner lips' gap in eye distances (0: closed), as the evaluation measures it.
+float mouthGap(const Eigen::VectorXf& lm) { return float(eval::mouthOpening(lm.transpose().cast<double>())[0]); }
 
 // Why this face cannot be used, or empty.
 std::string refusal(const Eigen::VectorXf& lm, int width, int height) {
