@@ -5,8 +5,9 @@
 // TalkingHead class draws the avatar instead (talkinghead-stage.mjs).
 //
 // window.__avatar (read-only, for tests and the console): influences() the
-// head's current { name: influence } of the channels, source() which avatar is
-// shown ('procedural' or the URL).
+// head's current { name: influence } of the channels, shown() the frame they
+// were set from ({ time in its source, channels: { name: value } }, null at
+// rest), source() which avatar is shown ('procedural' or the URL).
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 import { TalkingFace } from '../talking-face.mjs';
@@ -87,10 +88,11 @@ face.addEventListener('sourcechange', (e) => {
   micButton.textContent = e.detail.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 });
 
-let rest;
+let rest, shown = null;
 face.addEventListener('display', ({ detail: frame }) => {
   const names = face.avatarChannels?.blendshapes;
   if (!names) return;
+  shown = frame && { time: frame.time, channels: Object.fromEntries(names.map((name, k) => [name, frame.blendshapes[k]])) };
   showChannels(frame);
   if (!scene) return;  // TalkingHead's adapter drives its avatar
   rest ??= new Float32Array(names.length);
@@ -130,6 +132,7 @@ function showChannels(frame) {
 
 window.__avatar = Object.freeze({
   influences: () => (avatar.root ? readInfluences(avatar.root, face.avatarChannels?.blendshapes ?? []) : {}),
+  shown: () => shown,
   source: () => avatar.source,
 });
 
