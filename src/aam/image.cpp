@@ -63,7 +63,10 @@ Image decodeImage(const uint8_t* data, size_t size) {
     int w = 0, h = 0, channels = 0;
     if (size > size_t(std::numeric_limits<int>::max())) throw std::runtime_error("image data too large");
     uint8_t* px = stbi_load_from_memory(data, int(size), &w, &h, &channels, 3);
-    if (!px) throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
+    // stb_image tries each format in turn, so its reason may be the last format's ("bad png sig" for a damaged JPEG).
+    if (!px)
+        throw std::runtime_error(std::string("cannot decode image: damaged, or not a PNG or JPEG (stb_image: ") +
+                                 stbi_failure_reason() + ")");
     Image img(w, h);
     std::copy(px, px + img.rgb.size(), img.rgb.begin());
     stbi_image_free(px);

@@ -1,5 +1,6 @@
 #include "io/container.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -141,6 +142,8 @@ void Container::requireKind(const std::string& kind, uint32_t maxVersion) const 
     const std::string have = it == meta_.end() ? std::string("(none)") : it->second;
     if (have != kind) throw FormatError("this is a '" + have + "' file, expected '" + kind + "'");
     const double v = metaNumber("kind_version");
+    if (!(v >= 1) || v != std::floor(v))  // NaN too
+        throw FormatError("'" + kind + "' version '" + meta("kind_version") + "' is not a version (a whole number from 1)");
     if (v > maxVersion)
         throw FormatError("'" + kind + "' version " + meta("kind_version") +
                           " is newer than this build reads (up to " + std::to_string(maxVersion) +

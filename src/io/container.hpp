@@ -49,7 +49,7 @@ public:
     double metaNumber(const std::string& key) const;
     const std::map<std::string, std::string>& allMeta() const { return meta_; }
 
-    // Checks "kind" and that "kind_version" is not newer than this build reads.
+    // Checks "kind" and that "kind_version" is a version (1, 2, ...) not newer than this build reads.
     void requireKind(const std::string& kind, uint32_t maxVersion) const;
 
     // Arrays.

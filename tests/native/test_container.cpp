@@ -72,6 +72,17 @@ TEST(Container, KindAndVersionChecks) {
     } catch (const FormatError& e) {
         EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos);
     }
+    // A version that is no version (the fuzzer's face file with version -1 once loaded).
+    for (const char* bad : {"-1", "0", "1.5", "nan", "-inf"}) {
+        auto d = sample();
+        d.setMeta("kind_version", bad);
+        try {
+            d.requireKind("test-kind", 2);
+            ADD_FAILURE() << bad;
+        } catch (const FormatError& e) {
+            EXPECT_NE(std::string(e.what()).find("is not a version"), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(Container, NamesEachKindOfDamage) {

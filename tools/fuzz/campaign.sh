@@ -4,13 +4,16 @@
 # --seed), so every loader is reached. The same cases (seed, index) run natively under
 # AddressSanitizer + UBSan (build/asan) and as WebAssembly in Node
 # (build/wasm), after the hostile files of tools/fuzz/hostile.mjs are
-# replayed; then libFuzzer, coverage-guided from the shipped model.
+# replayed; then libFuzzer, coverage-guided from the shipped model. Face files
+# the same way (natively and in WASM): mutations of a face made by `mouthpiece
+# face` from a grid-multi clip, each attached to the shipped model and drawn.
 #
 #   tools/fuzz/campaign.sh --ci             what tools/test.sh runs (a few minutes)
 #   tools/fuzz/campaign.sh CASES [SEED] [SECONDS]
 #                                           the long campaign: CASES cases each (at most SECONDS
 #                                           each), natively and in WASM, from the lite seed
-# Builds first: tools/build.sh asan and tools/build.sh wasm. Saves any failing
+# Builds first: tools/build.sh asan and tools/build.sh wasm; ../shared (or
+# $MOUTHPIECE_SHARED) for the face's clip. Saves any failing
 # file under build/fuzz-findings/. Exit status 1 on any crash, hang (> 10 s CPU),
 # silent NaN or out-of-memory.
 set -euo pipefail
@@ -19,16 +22,20 @@ findings=build/fuzz-findings
 mkdir -p "$findings"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-hostile=$work/hostile model=$work/seed.mpm
+hostile=$work/hostile model=$work/seed.mpm face=$work/seed.mpf
 node tools/fuzz/hostile.mjs "$hostile" >/dev/null
 node tools/fuzz/hostile.mjs --seed "$model"
+shared=${MOUTHPIECE_SHARED:-../shared}
+build/asan/src/cli/mouthpiece face "$shared/data/grid-multi/lbax4n.mpg" -o "$face" >/dev/null 2>&1 ||
+  { echo "could not make the face seed from $shared/data/grid-multi/lbax4n.mpg"; exit 1; }
 
 if [ "${1:-}" = --ci ]; then
   # A new day, new cases (the run says which); at most 5 minutes each on a busy machine.
   cases=1500 seed=$(( $(date +%s) / 86400 )) seconds=300
+  face_seconds=120  # a face case takes about 1.7 s under the sanitizers (attaching it synthesises)
   libfuzzer_runs=300
 else
-  cases=${1:?usage: campaign.sh --ci | CASES [SEED] [SECONDS]} seed=${2:-1} seconds=${3:-0}
+  cases=${1:?usage: campaign.sh --ci | CASES [SEED] [SECONDS]} seed=${2:-1} seconds=${3:-0} face_seconds=${3:-0}
   libfuzzer_runs=$(( cases / 10 ))
   node tools/fuzz/hostile.mjs --seed "$model" --lite  # cheaper cases, the same code paths
 fi
@@ -44,6 +51,14 @@ build/asan/tools/fuzz/mp_fuzz "$model" --seed "$seed" --cases "$cases" --seconds
 echo "-- WASM (Node): $cases cases, seed $seed"
 node build/wasm/tools/fuzz/mp_fuzz.cjs "$model" --seed "$seed" --cases "$cases" --seconds "$seconds" --save-dir "$findings" \
   --replay "$hostile"/*.mpm
+
+echo "-- faces, native (AddressSanitizer + UBSan): at most $cases cases, seed $seed"
+build/asan/tools/fuzz/mp_fuzz "$face" --face-on models/grid-s1.mpm --seed "$seed" --cases "$cases" \
+  --seconds "$face_seconds" --save-dir "$findings"
+
+echo "-- faces, WASM (Node): at most $cases cases, seed $seed"
+node build/wasm/tools/fuzz/mp_fuzz.cjs "$face" --face-on models/grid-s1.mpm --seed "$seed" --cases "$cases" \
+  --seconds "$face_seconds" --save-dir "$findings"
 
 echo "-- libFuzzer (coverage-guided, AddressSanitizer + UBSan): $libfuzzer_runs runs"
 corpus=$work/corpus

@@ -9,6 +9,7 @@
 #include "aam/texture_images.hpp"
 #include "audio/vtln.hpp"
 #include "io/container.hpp"
+#include "synth/face.hpp"
 #include "synth/model.hpp"
 #include "synth/synthesizer.hpp"
 
@@ -103,6 +104,17 @@ std::string useVtln(const io::Container& c) {
     return {};
 }
 
+// Offline synthesis on the face attached to `model`, and one frame of it drawn.
+Outcome useFace(const synth::Model& model) {
+    const auto& pcm = testAudio();
+    const synth::SynthResult r = synth::synthesize(model, pcm.data(), pcm.size(), 16000.0);
+    if (auto bad = checkResult(r, "face"); !bad.empty()) return {Outcome::SilentNaN, bad};
+    const aam::Image frame = model.drawn().render(r.params.row(r.params.rows() / 2).transpose());
+    if (frame.width != model.drawn().frameWidth() || frame.rgb.size() != size_t(frame.width) * frame.height * 3)
+        return {Outcome::SilentNaN, "face render: wrong size"};
+    return {Outcome::Loaded, {}};
+}
+
 }  // namespace
 
 const char* kindName(Outcome::Kind k) {
@@ -143,6 +155,23 @@ Outcome exercise(const uint8_t* data, size_t size) {
         return use(*model);
     } catch (const std::bad_alloc&) {
         return {Outcome::OutOfMemory, "bad_alloc while synthesising"};
+    } catch (const std::exception& e) {
+        return {Outcome::RuntimeError, e.what()};
+    }
+}
+
+Outcome exerciseFace(const uint8_t* data, size_t size, synth::Model& model) {
+    try {
+        synth::attachFace(model, synth::Face::fromBytes(data, size));
+    } catch (const std::bad_alloc&) {
+        return {Outcome::OutOfMemory, "bad_alloc while loading the face"};
+    } catch (const std::exception& e) {
+        return {Outcome::Refused, e.what()};
+    }
+    try {
+        return useFace(model);
+    } catch (const std::bad_alloc&) {
+        return {Outcome::OutOfMemory, "bad_alloc while synthesising on the face"};
     } catch (const std::exception& e) {
         return {Outcome::RuntimeError, e.what()};
     }

@@ -5,7 +5,10 @@
 // same files: case i of seed s is the same bytes everywhere.
 //
 //   mp_fuzz SEED_FILE [--seed S] [--cases N] [--first I] [--seconds T]
-//                     [--save-dir DIR] [--replay FILE...]
+//                     [--save-dir DIR] [--replay FILE...] [--face-on MODEL]
+//
+// With --face-on the seed (and every replayed file) is a face file, and each
+// case is attached to MODEL and drawn (exerciseFace) instead of loaded as a model.
 //
 // Prints a tally (cases, refused, loaded, runtime errors, silent NaN,
 // out-of-memory, slow cases over 10 s of CPU time, distinct refusal messages, peak
@@ -21,6 +24,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -36,6 +40,7 @@
 #include "exercise.hpp"
 #include "io/atomic_file.hpp"
 #include "mutator.hpp"
+#include "synth/model.hpp"
 
 namespace {
 
@@ -46,10 +51,11 @@ constexpr double kSlowSeconds = 10.0;
 volatile long long g_case = -1;
 std::vector<uint8_t> g_bytes;
 std::string g_saveDir;
+const char* g_extension = ".mpm";  // of saved cases: ".mpf" when they are faces
 
 void saveCurrent(const char* tag) {
     if (g_saveDir.empty() || g_bytes.empty()) return;
-    const std::string path = g_saveDir + "/" + tag + "-" + std::to_string(g_case) + ".mpm";
+    const std::string path = g_saveDir + "/" + tag + "-" + std::to_string(g_case) + g_extension;
     if (FILE* f = std::fopen(path.c_str(), "wb")) {
         std::fwrite(g_bytes.data(), 1, g_bytes.size(), f);
         std::fclose(f);
@@ -89,7 +95,7 @@ double peakMemoryMiB() {
 int usage() {
     std::fprintf(stderr,
                  "usage: mp_fuzz SEED_FILE [--seed S] [--cases N] [--first I] [--seconds T] [--save-dir DIR] "
-                 "[--replay FILE...]\n");
+                 "[--replay FILE...] [--face-on MODEL]\n");
     return 2;
 }
 
@@ -102,6 +108,7 @@ int main(int argc, char** argv) {
     long long cases = 1000, first = 0;
     double seconds = 0;
     std::vector<std::string> replay;
+    std::string faceModelFile;
     bool verbose = false;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
@@ -118,6 +125,7 @@ int main(int argc, char** argv) {
         else if (a == "--seconds") seconds = std::atof(next().c_str());
         else if (a == "--save-dir") g_saveDir = next();
         else if (a == "--verbose") verbose = true;
+        else if (a == "--face-on") faceModelFile = next();
         else if (a == "--replay") {
             while (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) replay.push_back(argv[++i]);
         } else return usage();
@@ -128,11 +136,20 @@ int main(int argc, char** argv) {
     std::signal(SIGALRM, onAlarm);
 #endif
 
+    std::optional<mp::synth::Model> faceModel;
+    if (!faceModelFile.empty()) {
+        faceModel = mp::synth::Model::load(faceModelFile);
+        g_extension = ".mpf";
+    }
+    const auto exercise = [&](const std::vector<uint8_t>& bytes) {
+        return faceModel ? mp::fuzz::exerciseFace(bytes.data(), bytes.size(), *faceModel)
+                         : mp::fuzz::exercise(bytes.data(), bytes.size());
+    };
+
     const std::vector<uint8_t> seedBytes = mp::io::readFile(seedFile);
     const mp::io::Container seedContainer = mp::io::Container::parse(seedBytes.data(), seedBytes.size());
     // Mutations of a seed that is itself refused would test nothing past the refusal.
-    if (const mp::fuzz::Outcome o = mp::fuzz::exercise(seedBytes.data(), seedBytes.size());
-        o.kind != mp::fuzz::Outcome::Loaded) {
+    if (const mp::fuzz::Outcome o = exercise(seedBytes); o.kind != mp::fuzz::Outcome::Loaded) {
         std::fprintf(stderr, "mp_fuzz: the seed %s does not load: %s\n", seedFile.c_str(), o.message.c_str());
         return 2;
     }
@@ -153,7 +170,7 @@ int main(int argc, char** argv) {
         // The case's own CPU time: on a busy machine (or niced) its wall time
         // measures the neighbours. In WASM, clock() is wall time.
         const std::clock_t t0 = std::clock();
-        const mp::fuzz::Outcome o = mp::fuzz::exercise(g_bytes.data(), g_bytes.size());
+        const mp::fuzz::Outcome o = exercise(g_bytes);
         const double dt = double(std::clock() - t0) / CLOCKS_PER_SEC;
 #ifndef __EMSCRIPTEN__
         alarm(0);
