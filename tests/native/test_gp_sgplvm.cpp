@@ -244,7 +244,7 @@ TEST(Sgplvm, BadTrainingInputIsRejected) {
     const Synthetic data = makeSynthetic(2, 10, 7);
     SgplvmConfig cfg = smallConfig();
     std::vector<Eigen::MatrixXf> shortVisual = data.visual;
-    shortVisual[1] = shortVisual[1].topRows(9);
+    shortVisual[1] = data.visual[1].topRows(9);  // not from itself: Eigen frees the storage first
     EXPECT_THROW(trainSgplvm(data.audio, shortVisual, cfg), std::invalid_argument);
     EXPECT_THROW(trainSgplvm(data.audio, {data.visual[0]}, cfg), std::invalid_argument);
     std::vector<Eigen::MatrixXf> nan = data.audio;
