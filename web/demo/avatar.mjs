@@ -88,11 +88,11 @@ face.addEventListener('sourcechange', (e) => {
   micButton.textContent = e.detail.kind === 'microphone' ? 'Stop microphone' : 'Start microphone';
 });
 
-let rest, shown = null;
+let rest, shownFrame = null;
 face.addEventListener('display', ({ detail: frame }) => {
   const names = face.avatarChannels?.blendshapes;
   if (!names) return;
-  shown = frame && { time: frame.time, channels: Object.fromEntries(names.map((name, k) => [name, frame.blendshapes[k]])) };
+  shownFrame = frame;
   showChannels(frame);
   if (!scene) return;  // TalkingHead's adapter drives its avatar
   rest ??= new Float32Array(names.length);
@@ -132,7 +132,10 @@ function showChannels(frame) {
 
 window.__avatar = Object.freeze({
   influences: () => (avatar.root ? readInfluences(avatar.root, face.avatarChannels?.blendshapes ?? []) : {}),
-  shown: () => shown,
+  shown: () => shownFrame && {
+    time: shownFrame.time,
+    channels: Object.fromEntries(face.avatarChannels.blendshapes.map((name, k) => [name, shownFrame.blendshapes[k]])),
+  },
   source: () => avatar.source,
 });
 
