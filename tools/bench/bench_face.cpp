@@ -12,9 +12,13 @@
 // under its tracked landmarks), so head motion, which the model does not
 // predict, is left out.
 // With --grid, the faces of the first clips and a frame of the last as a
-// photo, driven by one sentence, as an image grid.
+// photo, driven by one sentence, as an image grid. With --own, the model's
+// own face instead, on whole clips of its own speaker (the held-out ones),
+// with the drawn mouth's fine detail against the real mouth's: how sharp the
+// shipped face is when it talks.
 //
 //   bench_face MODEL CLIP.mpg... [--grid OUT.png --audio SENTENCE]
+//   bench_face MODEL --own CLIP.mpg...
 #include <unistd.h>
 
 #include <array>
@@ -68,8 +72,10 @@ Eigen::VectorXd energyEnvelope(const media::AudioData& a, long frames, double fp
 
 struct Scores {
     double r = 0, psnr = 0, ssim = 0, mouthPsnr = 0, mouthSsim = 0;
+    double mouthDetail = 0;  // the drawn mouth region's detail over the real one's (1: as sharp)
     void add(const Scores& o, double w) {
         r += w * o.r, psnr += w * o.psnr, ssim += w * o.ssim, mouthPsnr += w * o.mouthPsnr, mouthSsim += w * o.mouthSsim;
+        mouthDetail += w * o.mouthDetail;
     }
 };
 
@@ -89,43 +95,74 @@ std::vector<uint8_t> mouthRegion(const aam::PiecewiseAffineWarp& warp, const std
     return mask;
 }
 
-// Scores of `face` driven by the clip's audio, over the video frames from `first` on.
 std::string stem(const std::string& path) {
     const size_t slash = path.find_last_of('/') + 1;
     return path.substr(slash, path.find_last_of('.') - slash);
 }
 
-Scores reenact(const synth::Model& base, const synth::Face& face, const std::string& clip,
-               const face::LandmarkTrack& track, const media::AudioData& audio, long first) {
-    synth::Model m = base;
-    synth::attachFace(m, face);
-    const synth::SynthResult r = synth::synthesize(m, audio.samples.data(), audio.samples.size(), audio.sampleRate);
+// Mean squared Laplacian of the luma over the pixels of `mask` whose four
+// neighbours are in it too: how much fine detail (teeth, lip edges) a texture has.
+double detail(const aam::Image& img, const std::vector<uint8_t>& mask) {
+    const auto luma = [&](int x, int y) {
+        const uint8_t* p = &img.rgb[3 * (size_t(y) * img.width + x)];
+        return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+    };
+    const auto in = [&](int x, int y) { return mask[size_t(y) * img.width + x] != 0; };
+    double sum = 0;
+    long n = 0;
+    for (int y = 1; y + 1 < img.height; ++y)
+        for (int x = 1; x + 1 < img.width; ++x) {
+            if (!in(x, y) || !in(x - 1, y) || !in(x + 1, y) || !in(x, y - 1) || !in(x, y + 1)) continue;
+            const double l = luma(x - 1, y) + luma(x + 1, y) + luma(x, y - 1) + luma(x, y + 1) - 4 * luma(x, y);
+            sum += l * l, ++n;
+        }
+    return n ? sum / double(n) : 0;
+}
+
+// Scores of the synthesis `r` on model `m`'s drawn face against the clip's
+// real frames from `first` on (`track` its landmarks).
+Scores score(const synth::Model& m, const synth::SynthResult& r, const std::string& clip, const face::LandmarkTrack& track,
+             long first) {
     const long T = std::min<long>(track.frames(), r.frames() / 4);
-    Eigen::MatrixXf drawn(T - first, r.landmarks.cols());
-    for (long t = first; t < T; ++t) drawn.row(t - first) = r.landmarks.row(4 * t + 2);
+    std::vector<long> tracked;  // the video frames from `first` on with a face found
+    for (long t = first; t < T; ++t)
+        if (track.points.row(t).allFinite()) tracked.push_back(t);
+    Eigen::MatrixXf drawn(tracked.size(), r.landmarks.cols()), real(tracked.size(), track.points.cols());
+    for (size_t i = 0; i < tracked.size(); ++i)
+        drawn.row(i) = r.landmarks.row(4 * tracked[i] + 2), real.row(i) = track.points.row(tracked[i]);
     Scores s;
-    s.r = eval::pearson(eval::mouthOpening(drawn.cast<double>()),
-                        eval::mouthOpening(track.points.middleRows(first, T - first).cast<double>()));
+    s.r = eval::pearson(eval::mouthOpening(drawn.cast<double>()), eval::mouthOpening(real.cast<double>()));
     media::VideoReader video(clip);
     media::RgbFrame f;
     const aam::PiecewiseAffineWarp& warp = m.drawn().warp();
-    Eigen::VectorXf real(warp.textureSize());
+    Eigen::VectorXf texture(warp.textureSize());
     long n = 0;
+    double realDetail = 0, drawnDetail = 0;
     for (long t = 0; t < T && video.next(f); ++t) {
         if (t < first || !track.points.row(t).allFinite()) continue;
-        warp.sample(face::frameImage(f), track.points.row(t).transpose(), real.data());
+        warp.sample(face::frameImage(f), track.points.row(t).transpose(), texture.data());
         std::vector<uint8_t> mask;
-        const aam::Image a = textureImage(warp, real, mask);
+        const aam::Image a = textureImage(warp, texture, mask);
         const aam::Image b = textureImage(warp, m.drawn().textureFromParams(Eigen::VectorXf(r.params.row(4 * t + 2).transpose())), mask);
         const std::vector<uint8_t> mouth = mouthRegion(warp, mask);
         s.psnr += aam::psnr(a, b, mask);
         s.ssim += aam::ssim(a, b, mask);
         s.mouthPsnr += aam::psnr(a, b, mouth);
         s.mouthSsim += aam::ssim(a, b, mouth);
+        realDetail += detail(a, mouth), drawnDetail += detail(b, mouth);
         ++n;
     }
     for (double* v : {&s.psnr, &s.ssim, &s.mouthPsnr, &s.mouthSsim}) *v /= double(std::max(1L, n));
+    s.mouthDetail = realDetail > 0 ? drawnDetail / realDetail : 0;
     return s;
+}
+
+// Scores of `face` driven by the clip's audio, over the video frames from `first` on.
+Scores reenact(const synth::Model& base, const synth::Face& face, const std::string& clip,
+               const face::LandmarkTrack& track, const media::AudioData& audio, long first) {
+    synth::Model m = base;
+    synth::attachFace(m, face);
+    return score(m, synth::synthesize(m, audio.samples.data(), audio.samples.size(), audio.sampleRate), clip, track, first);
 }
 
 // The clip's first `seconds` as a video of its own (the faces' only source).
@@ -136,23 +173,45 @@ std::string firstPart(const std::string& clip, double seconds, const std::string
     return out;
 }
 
+// The model's own face driven by each clip's audio, scored over the whole clip.
+int ownFace(const synth::Model& model, const std::vector<std::string>& clips, face::FaceTracker& tracker) {
+    std::printf("the model's own face, whole clips\n%-8s %5s %5s %5s %5s %5s %6s\n", "clip", "r", "PSNR", "SSIM", "mPSNR",
+                "mSSIM", "detail");
+    Scores mean;
+    for (const std::string& clip : clips) {
+        const media::AudioData audio = media::readAudio(clip);
+        const Scores s = score(model, synth::synthesize(model, audio.samples.data(), audio.samples.size(), audio.sampleRate),
+                               clip, tracker.track(clip), 0);
+        std::printf("%-8s %5.3f %5.2f %5.3f %5.2f %5.3f %6.3f\n", stem(clip).c_str(), s.r, s.psnr, s.ssim, s.mouthPsnr,
+                    s.mouthSsim, s.mouthDetail);
+        mean.add(s, 1.0 / double(clips.size()));
+    }
+    std::printf("%-8s %5.3f %5.2f %5.3f %5.2f %5.3f %6.3f\n", "mean", mean.r, mean.psnr, mean.ssim, mean.mouthPsnr,
+                mean.mouthSsim, mean.mouthDetail);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<std::string> clips;
     std::string gridPath, sentence;
+    bool own = false;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--grid" && i + 1 < argc) gridPath = argv[++i];
+        if (a == "--own") own = true;
+        else if (a == "--grid" && i + 1 < argc) gridPath = argv[++i];
         else if (a == "--audio" && i + 1 < argc) sentence = argv[++i];
         else clips.push_back(a);
     }
-    if (argc < 3 || clips.empty() || gridPath.empty() != sentence.empty()) {
-        std::fprintf(stderr, "usage: bench_face MODEL CLIP.mpg... [--grid OUT.png --audio SENTENCE]\n");
+    if (argc < 3 || clips.empty() || gridPath.empty() != sentence.empty() || (own && !gridPath.empty())) {
+        std::fprintf(stderr, "usage: bench_face MODEL CLIP.mpg... [--grid OUT.png --audio SENTENCE]\n"
+                             "       bench_face MODEL --own CLIP.mpg...\n");
         return 2;
     }
     const synth::Model model = synth::Model::load(argv[1]);
     face::FaceTracker tracker;
+    if (own) return ownFace(model, clips, tracker);
     const std::string tmp = std::filesystem::temp_directory_path() / ("bench_face." + std::to_string(::getpid()));
     std::filesystem::create_directories(tmp);
     const char* kinds[] = {"video, own mouth", "video, model's mouth", "a frame as a photo"};
