@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "common/duration.hpp"
@@ -21,8 +22,12 @@ void Progress::setTotal(size_t total) {
 
 void Progress::advance(size_t n) {
     std::lock_guard<std::mutex> lock(mu_);
+    const bool reached = done_ < total_ && done_ + n >= total_;
     done_ += n;
-    draw(done_ >= total_);
+    // The total can be an estimate (a video header's frame count): past it, it
+    // grows with the work instead of reading "25/20 (125%)".
+    total_ = std::max(total_, done_);
+    draw(reached);
 }
 
 void Progress::note(const std::string& message) {

@@ -43,6 +43,7 @@ add_executable(mp_tests
   test_stats_softmax.cpp
   test_common.cpp
   test_hostile.cpp
+  test_host_progress.cpp
 )
 target_link_libraries(mp_tests PRIVATE mp_experiment mp_train mp_fuzz_lib GTest::gtest_main)
 # Tests find the corpus through MOUTHPIECE_SHARED (default ../shared beside the repo)
