@@ -8,8 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 
@@ -156,6 +159,35 @@ TEST(Hostile, MutatedModelsAreRefusedOrSafe) {
     }
     EXPECT_GT(refused, 0);
     EXPECT_GT(loaded, 0);
+}
+
+// Mutations compound: a value an earlier edit made infinite or huge is edited
+// again (found by the native campaign: "inf" metadata cast to an integer, UB).
+// The sanitizer build runs this; every edit keeps integers in range.
+TEST(Hostile, TheMutatorEditsValuesAnEarlierEditLeftExtreme) {
+    io::Container c;
+    for (const char* v : {"inf", "-inf", "nan", "1e309", "9.3e18", "-9.3e18"}) c.setMeta(std::string("m") + v, v);
+    io::Array ints{io::DType::I32, {2}, std::vector<uint8_t>(8)};
+    const int32_t extremes[] = {std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::min()};
+    std::memcpy(ints.bytes.data(), extremes, sizeof extremes);
+    c.put("ints", ints);
+    io::Array reals{io::DType::F64, {2}, std::vector<uint8_t>(16)};
+    const double huge[] = {1e300, -HUGE_VAL};
+    std::memcpy(reals.bytes.data(), huge, sizeof huge);
+    c.put("reals", reals);
+    for (uint64_t i = 0; i < 2000; ++i) {
+        Rng rng(i);
+        io::Container m = c;
+        EXPECT_FALSE(fuzz::mutateOnce(m, rng).empty());
+        for (const auto& [key, value] : m.allMeta()) {
+            char* end = nullptr;
+            errno = 0;
+            const long long v = std::strtoll(value.c_str(), &end, 10);
+            // (the junk values include integers out of any range on purpose: ERANGE)
+            if (end != value.c_str() && !*end && errno != ERANGE)
+                EXPECT_LE(std::fabs(double(v)), 0x1p62) << key << " = " << value;
+        }
+    }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "mutator.hpp"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -21,6 +22,10 @@ std::string num(double v) {
     std::snprintf(buf, sizeof buf, "%.9g", v);
     return buf;
 }
+
+// A value being edited as an integer: saturated (NaN as 0), and within 2^61 so
+// that the edits below cannot overflow. An earlier edit may have left anything.
+int64_t asInteger(double v) { return std::isnan(v) ? 0 : int64_t(std::clamp(v, -0x1p61, 0x1p61)); }
 
 // Boundary integers: the ones that overflow sizes, indices and casts.
 int64_t interestingInt(Rng& rng, int64_t current, int64_t count) {
@@ -98,7 +103,7 @@ std::string elementEdit(io::Container& c, Rng& rng) {
     for (int k = 0; k < edits; ++k) {
         const uint64_t i = rng.below(3) == 0 ? (rng.below(2) ? 0 : n - 1) : rng.below(n);
         const double v = isFloat(a.dtype) ? interestingReal(rng, get(a, i))
-                                          : double(interestingInt(rng, int64_t(get(a, i)), int64_t(n)));
+                                          : double(interestingInt(rng, asInteger(get(a, i)), int64_t(n)));
         set(a, i, v);
         d += (k ? ", " : "") + it->first + "[" + std::to_string(i) + "] = " + num(get(a, i));
     }
@@ -188,7 +193,7 @@ std::string metaEdit(io::Container& c, Rng& rng) {
                                  "2147483648", "-2147483649", "4294967296", "99999999999999999999"};
     std::string value;
     if (numeric && rng.below(3) != 0) {
-        value = rng.below(2) ? num(interestingReal(rng, v)) : std::to_string(interestingInt(rng, int64_t(v), 0));
+        value = rng.below(2) ? num(interestingReal(rng, v)) : std::to_string(interestingInt(rng, asInteger(v), 0));
     } else if (rng.below(5) == 0) {
         c.eraseMeta(key);
         return "metadata '" + key + "' removed";
