@@ -52,7 +52,10 @@ Eigen::MatrixXf videoRateFeatures(const Eigen::MatrixXf& frames, const FrameRate
     const Eigen::Index T = rates.videoFrames(frames.rows()), r = rates.perVideoFrame;
     Eigen::MatrixXf out(T, frames.cols());
     for (Eigen::Index t = 0; t < T; ++t) {
-        const Eigen::Index from = r * t, n = std::min<Eigen::Index>(r, frames.rows() - from);
+        // A long analysis window (a centre of many hops) counts video frames
+        // whose block starts past the last encoder frame: they get the last one.
+        const Eigen::Index from = std::min<Eigen::Index>(r * t, frames.rows() - 1);
+        const Eigen::Index n = std::min<Eigen::Index>(r, frames.rows() - from);
         out.row(t) = frames.middleRows(from, n).colwise().mean();
     }
     return out;

@@ -45,6 +45,24 @@ TEST(SynthFrameRates, OfTheFrontEndAndVideoRateFeatures) {
     EXPECT_THROW(mp::synth::FrameRates::of(mp::audio::MfccConfig::fbank(), 30.0), std::invalid_argument);
 }
 
+// A 255 ms window (a model file may say so): its centre is 12.75 hops in, so
+// more video frames are counted than blocks of four encoder frames fill (found
+// by the fuzzer: the last blocks were read past the features' end).
+TEST(SynthFrameRates, VideoRateFeaturesOfALongWindowStayInsideTheFrames) {
+    mp::audio::MfccConfig wide = mp::audio::MfccConfig::fbank();
+    wide.frameLengthMs = 255;
+    const mp::synth::FrameRates r = mp::synth::FrameRates::of(wide, 25.0);
+    EXPECT_DOUBLE_EQ(r.centre, 12.75);
+    Eigen::MatrixXf frames(10, 1);
+    for (int n = 0; n < 10; ++n) frames(n, 0) = float(n);
+    ASSERT_GT(r.perVideoFrame * r.videoFrames(10), 10 + r.perVideoFrame);  // blocks past the end
+    const Eigen::MatrixXf y = mp::synth::videoRateFeatures(frames, r);
+    ASSERT_EQ(y.rows(), r.videoFrames(10));
+    EXPECT_FLOAT_EQ(y(0, 0), 1.5f);
+    EXPECT_FLOAT_EQ(y(2, 0), 8.5f);                 // the last frames' partial block
+    EXPECT_FLOAT_EQ(y(y.rows() - 1, 0), 9.0f);      // past the end: the last frame
+}
+
 TEST(SynthFrameRates, PackedPerVideoFrameAndBack) {
     const mp::synth::FrameRates r{4, 1.25};
     Eigen::MatrixXf frames(10, 2);
