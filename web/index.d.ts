@@ -100,6 +100,37 @@ export interface Appearance {
   };
   /** The still background the face is drawn over (frameWidth x frameHeight). */
   background: { width: number; height: number; rgba: Uint8Array };
+  /** The inside of the mouth, drawn from real frames (absent: the texture's own). */
+  interior?: Interior;
+}
+
+/**
+ * The mouth's interior: exemplars of real frames' insides of the lips, each
+ * warped into one canonical open mouth; a frame draws the `blend` whose keys
+ * are nearest its own (interiorBlend in renderer.mjs) between its inner lips.
+ */
+export interface Interior {
+  /** The canonical mouth's raster. */
+  width: number;
+  height: number;
+  /** Exemplars. */
+  count: number;
+  /** count images of width*height*4 RGBA; alpha 255 inside the canonical mouth, 0 (and black) outside. */
+  exemplars: Uint8Array;
+  /** The first of the 8 inner-lip landmarks (60 of dlib's 68). */
+  firstPoint: number;
+  /** 16: the inner-lip points' positions in the raster, pixels. */
+  texCoords: Float32Array;
+  /** 3 landmark indices per triangle between the inner lips. */
+  triangles: Uint32Array;
+  /** count x 16: each exemplar's inner lips in the mouth's frame (origin between the corners 48 and 54, in mouth widths). */
+  keys: Float32Array;
+  /** s: weights exp(-(d^2 - d_min^2) / 2 s^2) over the key distances d. */
+  keyScale: number;
+  /** The exemplars' colour times this (a photo's brightness over the model speaker's). */
+  gain: number;
+  /** Exemplars blended per frame. */
+  blend: number;
 }
 
 export declare class SynthStream {
@@ -135,6 +166,8 @@ export declare class Synthesizer {
   appearance(): Appearance;
   /** The AAM's own texture of `params`: RGB (0..255) at each texture pixel, pixels[k] = y*width + x. */
   textureFromParams(params: Float32Array): { rgb: Float32Array; pixels: Int32Array };
+  /** The interior's exemplars and weights for 2*landmarkCount landmarks (the CPU reference), or null without an interior. */
+  interiorBlend(landmarks: Float32Array): { index: Int32Array; weight: Float32Array } | null;
   /** Frees the model and its streams; later calls throw. */
   dispose(): void;
 }

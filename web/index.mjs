@@ -196,6 +196,11 @@ export class Synthesizer {
     return this.#live('textureFromParams').textureFromParams(params);
   }
 
+  /** The interior's exemplars and weights for these landmarks (the CPU reference), or null without one. */
+  interiorBlend(landmarks) {
+    return this.#live('interiorBlend').interiorBlend(landmarks);
+  }
+
   /** Frees the model and every stream made from it; later calls throw. */
   dispose() {
     for (const ref of [...this.#streams]) ref.deref()?.dispose();

@@ -10,6 +10,11 @@
 // The texture is stored premultiplied (zero outside the mesh), so bilinear
 // filtering at the mesh border fades into the background instead of to black.
 //
+// A model with a mouth interior (aam/mouth_interior.hpp) adds a third pass:
+// the kBlend exemplars chosen for the frame's inner lips (interiorBlend, the
+// C++ choice's mirror) summed into a texture of the interior's raster, drawn
+// over the face on the six triangles between the inner lips.
+//
 // GLSL ES 1.00 only, so the same shaders run on WebGL2 and WebGL1.
 
 export class NoWebGLError extends Error {
@@ -73,6 +78,32 @@ void main() {
   }
   float inside = mean.a;  // 1 inside the mesh, 0 outside
   gl_FragColor = vec4(clamp(rgb, 0.0, 255.0) / 255.0 * inside, inside);
+}`;
+
+// The interior's texel: the weighted sum of three exemplar tiles of the atlas, times the gain.
+const INTERIOR_FS = `
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+uniform sampler2D uAtlas;
+uniform vec2 uTexSize;
+uniform vec2 uAtlasSize;
+uniform float uTilesPerRow;
+uniform vec3 uTiles;
+uniform vec3 uWeights;
+uniform float uGain;
+
+vec4 tileTexel(float tile) {
+  float row = floor(tile / uTilesPerRow);
+  vec2 origin = vec2(tile - row * uTilesPerRow, row) * uTexSize;
+  return texture2D(uAtlas, (origin + gl_FragCoord.xy) / uAtlasSize);
+}
+
+void main() {
+  vec4 texel = uWeights.x * tileTexel(uTiles.x) + uWeights.y * tileTexel(uTiles.y) + uWeights.z * tileTexel(uTiles.z);
+  gl_FragColor = vec4(min(texel.rgb * uGain, vec3(texel.a)), texel.a);
 }`;
 
 // Positions in the model's frame pixels (centres at integers) -> clip space.
@@ -154,6 +185,50 @@ export function basisAtlas(tex, paramCount, maxTextureSize) {
     }
   }
   return { width, height, tilesPerRow, pixels };
+}
+
+// The interior's exemplars as tiles of one atlas, as basisAtlas lays out the basis.
+function interiorAtlas(interior, maxTextureSize) {
+  const { width: w, height: h, count } = interior;
+  const tilesPerRow = Math.max(1, Math.min(count, Math.floor(maxTextureSize / w)));
+  const rows = Math.ceil(count / tilesPerRow);
+  if (rows * h > maxTextureSize) throw new Error(`the model's mouth interior (${count} images of ${w}x${h}) does not fit in this GPU's ${maxTextureSize}px textures`);
+  const width = tilesPerRow * w, height = rows * h;
+  const pixels = new Uint8Array(width * height * 4);
+  for (let k = 0; k < count; k++) {
+    const x0 = (k % tilesPerRow) * w, y0 = Math.floor(k / tilesPerRow) * h;
+    for (let y = 0; y < h; y++) pixels.set(interior.exemplars.subarray((k * h + y) * w * 4, (k * h + y + 1) * w * 4), ((y0 + y) * width + x0) * 4);
+  }
+  return { width, height, tilesPerRow, pixels };
+}
+
+// The exemplars the interior blends for a frame's landmarks, as the C++
+// MouthInterior::choose picks them: the key (the 8 inner-lip points in the
+// mouth's frame, in mouth widths), the `blend` nearest keys, weights
+// exp(-(d^2 - d_min^2) / 2 s^2) normalised. { index: [..], weight: [..] }.
+export function interiorBlend(interior, landmarks) {
+  const L = 48, R = 54, first = interior.firstPoint, n = interior.texCoords.length / 2;
+  const lx = landmarks[2 * L], ly = landmarks[2 * L + 1], rx = landmarks[2 * R], ry = landmarks[2 * R + 1];
+  const width = Math.hypot(rx - lx, ry - ly);
+  const key = new Float64Array(2 * n);
+  if (width > 1e-6) {
+    const ox = (lx + rx) / 2, oy = (ly + ry) / 2, ux = (rx - lx) / width, uy = (ry - ly) / width;
+    for (let i = 0; i < n; i++) {
+      const dx = landmarks[2 * (first + i)] - ox, dy = landmarks[2 * (first + i) + 1] - oy;
+      key[2 * i] = (dx * ux + dy * uy) / width;
+      key[2 * i + 1] = (-dx * uy + dy * ux) / width;
+    }
+  }
+  const d2 = Array.from({ length: interior.count }, (_, k) => {
+    let sum = 0;
+    for (let j = 0; j < 2 * n; j++) sum += (interior.keys[k * 2 * n + j] - key[j]) ** 2;
+    return sum;
+  });
+  const order = d2.map((_, k) => k).sort((a, b) => d2[a] - d2[b] || a - b).slice(0, interior.blend);
+  const s2 = 2 * interior.keyScale * interior.keyScale;
+  const raw = order.map((k) => Math.exp(-(d2[k] - d2[order[0]]) / s2));
+  const total = raw.reduce((a, b) => a + b, 0);
+  return { index: order, weight: raw.map((w) => w / total) };
 }
 
 // CPU reference of the texture pass (premultiplied RGBA bytes, rows as stored),
@@ -241,6 +316,27 @@ export class FaceRenderer {
     if (a.pointCount > 65536) throw new Error('mesh too large for 16-bit indices');
     this.meshIndices = buffer(gl.ELEMENT_ARRAY_BUFFER, Uint16Array.from(a.triangles), gl.STATIC_DRAW);
     this.indexCount = a.triangles.length;
+
+    this.interior = null;
+    const inner = a.interior;
+    if (inner) {
+      const atlas = interiorAtlas(inner, gl.getParameter(gl.MAX_TEXTURE_SIZE));
+      const coords = new Float32Array(2 * a.pointCount);  // the interior's raster coordinates of its points (the rest unused)
+      coords.set(inner.texCoords, 2 * inner.firstPoint);
+      const target = texture(gl, inner.width, inner.height, null, gl.LINEAR);
+      const framebuffer = gl.createFramebuffer();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, target, 0);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      this.interior = {
+        pass: program(gl, TEXTURE_VS, INTERIOR_FS, ['aCorner']),
+        atlas: { width: atlas.width, height: atlas.height, tilesPerRow: atlas.tilesPerRow, texture: texture(gl, atlas.width, atlas.height, atlas.pixels, gl.NEAREST) },
+        target, framebuffer,
+        texCoords: buffer(gl.ARRAY_BUFFER, coords, gl.STATIC_DRAW),
+        indices: buffer(gl.ELEMENT_ARRAY_BUFFER, Uint16Array.from(inner.triangles), gl.STATIC_DRAW),
+        indexCount: inner.triangles.length,
+      };
+    }
   }
 
   // Sizes the drawing buffer to the canvas's CSS size times devicePixelRatio,
@@ -307,7 +403,44 @@ export class FaceRenderer {
     this.#attribute(1, this.meshTexCoords);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, this.meshIndices);
     gl.drawElements(gl.TRIANGLES, this.indexCount, gl.UNSIGNED_SHORT, 0);
+    if (this.interior) this.#drawInterior(landmarks, vp);
     return vp;
+  }
+
+  // Pass 3: the mouth's interior, blended into its raster, then drawn between the inner lips.
+  #drawInterior(landmarks, vp) {
+    const { gl, appearance: a, interior: i } = this;
+    const inner = a.interior;
+    const { index, weight } = interiorBlend(inner, landmarks);
+    const tiles = [0, 1, 2].map((j) => (j < index.length ? index[j] : 0));
+    const weights = [0, 1, 2].map((j) => (j < weight.length ? weight[j] : 0));
+    gl.bindFramebuffer(gl.FRAMEBUFFER, i.framebuffer);
+    gl.viewport(0, 0, inner.width, inner.height);
+    gl.disable(gl.BLEND);
+    gl.useProgram(i.pass.program);
+    this.#bindTexture(0, i.atlas.texture, i.pass.uniforms.uAtlas);
+    gl.uniform2f(i.pass.uniforms.uTexSize, inner.width, inner.height);
+    gl.uniform2f(i.pass.uniforms.uAtlasSize, i.atlas.width, i.atlas.height);
+    gl.uniform1f(i.pass.uniforms.uTilesPerRow, i.atlas.tilesPerRow);
+    gl.uniform3f(i.pass.uniforms.uTiles, ...tiles);
+    gl.uniform3f(i.pass.uniforms.uWeights, ...weights);
+    gl.uniform1f(i.pass.uniforms.uGain, inner.gain);
+    this.#attribute(0, this.cornerBuffer);
+    gl.disableVertexAttribArray(1);
+    gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.viewport(vp.x, vp.y, vp.width, vp.height);
+    gl.enable(gl.BLEND);
+    const mp = this.meshPass;
+    gl.useProgram(mp.program);
+    gl.uniform2f(mp.uniforms.uFrameSize, a.frameWidth, a.frameHeight);
+    gl.uniform2f(mp.uniforms.uTexSize, inner.width, inner.height);
+    this.#bindTexture(0, i.target, mp.uniforms.uImage);
+    this.#attribute(0, this.meshPositions);
+    this.#attribute(1, i.texCoords);
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, i.indices);
+    gl.drawElements(gl.TRIANGLES, i.indexCount, gl.UNSIGNED_SHORT, 0);
   }
 
   // The texture pass's output for the last draw (premultiplied RGBA, rows as
@@ -317,6 +450,19 @@ export class FaceRenderer {
     const { width, height } = this.appearance.texture;
     const out = new Uint8Array(width * height * 4);
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, out);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return out;
+  }
+
+  // The interior pass's output for the last draw (premultiplied RGBA, rows as
+  // stored), or null without an interior.
+  readInterior() {
+    const { gl, interior: i } = this;
+    if (!i) return null;
+    const { width, height } = this.appearance.interior;
+    const out = new Uint8Array(width * height * 4);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, i.framebuffer);
     gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, out);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     return out;

@@ -11,6 +11,7 @@ target_sources(mp_core PRIVATE
   trainer.cpp
   fit.cpp
   retarget.cpp
+  mouth_interior.cpp
   params_csv.cpp
 )
 

@@ -41,6 +41,7 @@ AamModel::AamModel(Parts parts) : p_(std::move(parts)) {
                                     std::to_string(p_.shapeBasis.cols()) + ", texture " + std::to_string(d) + "x" +
                                     std::to_string(p_.textureBasis.cols()) + ", warp texture " +
                                     std::to_string(p_.warp.textureSize()) + ")");
+    if (p_.interior && n != 2 * 68) throw std::invalid_argument("AamModel: a mouth interior needs dlib's 68 points");
 }
 
 void AamModel::requireParams(Eigen::Index n, const char* what) const {
@@ -101,7 +102,9 @@ void AamModel::renderOver(const FrameParams& f, Image& target, std::vector<uint8
     requireSize(target, p_.frameWidth, p_.frameHeight, "AamModel::renderOver: the target image");
     Eigen::VectorXf texture = textureFromParams(f.params);
     applyPhotometric(f.light, texture.data(), p_.warp.pixelCount());
-    p_.warp.render(texture.data(), framedShape(f), target, coverage, feather);
+    const Shape shape = framedShape(f);
+    p_.warp.render(texture.data(), shape, target, coverage, feather);
+    if (p_.interior) p_.interior->renderOver(shape, f.light, target);
 }
 
 Image AamModel::render(const Eigen::VectorXf& c) const {
@@ -153,6 +156,7 @@ void AamModel::save(io::Container& c, const std::string& prefix) const {
     c.putVector(prefix + "texture_basis_scale", q.scales);
     c.putVector(prefix + "param_variance", p_.paramVariance);
     c.putBytes(prefix + "background_png", encodePng(p_.background));
+    if (p_.interior) p_.interior->save(c, prefix + "interior/");
 }
 
 AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
@@ -234,6 +238,10 @@ AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
         p.background = decodeImage(png.bytes.data(), png.bytes.size());
     } catch (const std::runtime_error& e) {
         f.fail("background_png", e.what());
+    }
+    if (f.hasMeta("interior/width")) {
+        if (points != 68) f.fail("interior/width", "is there, but the interior needs dlib's 68 points, not " + std::to_string(points));
+        p.interior = MouthInterior::load(io::Fields(c, prefix + "interior/"));
     }
     try {
         return AamModel(std::move(p));

@@ -9,10 +9,12 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "aam/image.hpp"
+#include "aam/mouth_interior.hpp"
 #include "aam/shape.hpp"
 #include "aam/warp.hpp"
 #include "io/container.hpp"
@@ -68,6 +70,8 @@ public:
         Image background;
         AamStats stats;
         int basisBits = 8;              // quantisation of textureBasis when saved (8 or 16)
+        // The inside of the mouth drawn over the texture from real frames (aam/mouth_interior.hpp); none: the texture's own.
+        std::optional<MouthInterior> interior;
     };
 
     AamModel() = default;
@@ -83,6 +87,8 @@ public:
     const Eigen::VectorXf& paramVariance() const { return p_.paramVariance; }
     const Image& background() const { return p_.background; }
     const AamStats& stats() const { return p_.stats; }
+    const std::optional<MouthInterior>& interior() const { return p_.interior; }
+    void setInterior(std::optional<MouthInterior> interior) { p_.interior = std::move(interior); }
 
     // Landmarks (x0, y0, ...) in video pixels at the reference pose. The pointer
     // overload writes 2 * pointCount() floats and allocates nothing.
@@ -102,7 +108,8 @@ public:
     // Parameters from a normalised shape (reference pose) and texture.
     Eigen::VectorXf paramsFrom(const Shape& referenceShape, const Eigen::VectorXf& normalisedTexture) const;
 
-    // CPU reference renderer: the face of `f` drawn over `target` (a video frame).
+    // CPU reference renderer: the face of `f` drawn over `target` (a video frame),
+    // the mouth's interior (if the model has one) over it.
     // `coverage`, if given, marks the pixels drawn; `feather` fades the mesh border in.
     void renderOver(const FrameParams& f, Image& target, std::vector<uint8_t>* coverage = nullptr,
                     bool feather = false) const;

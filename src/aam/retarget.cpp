@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -192,6 +193,7 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
     warp.sample(photo, landmarks, photoTexture.data());
     Eigen::MatrixXf textureBasis;
     Eigen::VectorXf restTexture = photoTexture;  // the texture at the rest parameters
+    std::optional<MouthInterior> interior;
     if (mouthFrames.empty()) {
         // The source's appearance changes at the photo's brightness: one gain for
         // all three channels (per channel, a photo's colour cast, e.g. a blue
@@ -207,6 +209,8 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
         textureBasis = resample.apply(S.textureBasis);
         for (int i = 0; i < warp.pixelCount(); ++i)
             for (int c = 0; c < 3; ++c) textureBasis.row(3 * i + c) *= float(mask[size_t(i)] * gain);
+        // The source's teeth and tongue, at the photo's brightness too.
+        if (S.interior) interior = S.interior->withGain(std::clamp(float(gain) * S.interior->gain(), 1e-3f, 1e3f));
     } else {
         // The person's own: the regression at the retargeted mouth, blended into the photo by the mask.
         const MouthRegression own = regressMouth(warp, mask, landmarks, mouthFrames, options.ridge);
@@ -219,6 +223,10 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
                 restTexture[3 * i + c] = (1 - m) * photoTexture[3 * i + c] + m * atRest[3 * i + c];
                 textureBasis.row(3 * i + c) *= m;
             }
+        // And their own teeth and tongue, as sharp as their video.
+        std::vector<MouthInterior::Sample> samples;
+        for (const FaceFrame& f : mouthFrames) samples.push_back(MouthInterior::sample(f.image, f.landmarks, Photometric{}));
+        interior = buildMouthInterior(samples, options.interiorExemplars);
     }
 
     AamModel::Parts F;
@@ -236,6 +244,7 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
     F.background = photo;
     F.stats = S.stats;
     F.basisBits = S.basisBits;
+    F.interior = std::move(interior);
     return AamModel(std::move(F));
 }
 

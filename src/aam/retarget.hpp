@@ -28,6 +28,10 @@
 // texture on the mouth's 20 points over those frames (each aligned to the
 // photo on the brows, eyes and nose), applied to the retargeted shape, so
 // the teeth, tongue and lips are theirs.
+//
+// The mouth's interior (aam/mouth_interior.hpp) is, from a photo, the
+// source's at the photo's brightness (the gain G); from frames, exemplars of
+// the person's own.
 #include <Eigen/Core>
 #include <vector>
 
@@ -40,6 +44,7 @@ namespace mp::aam {
 struct RetargetOptions {
     float maxTextureScale = 3;  // the texture frame's size over the source's, at most
     float ridge = 0.1f;         // the regression's penalty, in units of the mouth shapes' mean variance
+    int interiorExemplars = 24;  // from the person's frames: their mouth's interior (aam/mouth_interior.hpp)
 };
 
 constexpr size_t kMinMouthFrames = 8;  // the fewest frames of the person's own mouth retarget takes

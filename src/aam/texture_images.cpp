@@ -39,6 +39,19 @@ TextureImages textureImages(const AamModel& model) {
     return t;
 }
 
+std::vector<uint8_t> interiorImages(const MouthInterior& interior) {
+    const PiecewiseAffineWarp& w = interior.warp();
+    const size_t image = size_t(w.width()) * w.height() * 4, T = size_t(w.textureSize());
+    std::vector<uint8_t> out(image * size_t(interior.count()), 0);
+    for (int k = 0; k < interior.count(); ++k)
+        for (int i = 0; i < w.pixelCount(); ++i) {
+            uint8_t* px = &out[size_t(k) * image + 4 * size_t(w.pixels()[size_t(i)])];
+            std::copy_n(&interior.exemplars()[size_t(k) * T + 3 * size_t(i)], 3, px);
+            px[3] = 255;
+        }
+    return out;
+}
+
 std::vector<uint8_t> toRgba(const Image& image) {
     std::vector<uint8_t> rgba(size_t(image.width) * image.height * 4);
     for (size_t i = 0, n = size_t(image.width) * image.height; i < n; ++i) {

@@ -22,6 +22,10 @@ struct TextureImages {
 // basis then comes out exactly as stored); a 16-bit basis is requantised per mode.
 TextureImages textureImages(const AamModel& model);
 
+// The mouth interior's exemplars, one RGBA image each of its raster
+// (width*height*4 bytes, images one after the other): alpha 255 inside the
+// canonical mouth, 0 (and black) outside, as the mean texture.
+std::vector<uint8_t> interiorImages(const MouthInterior& interior);
 // RGB -> RGBA with alpha 255 (WebGL has no RGB8 upload path that every browser
 // accepts with UNPACK_ALIGNMENT 4 at odd widths).
 std::vector<uint8_t> toRgba(const Image& image);

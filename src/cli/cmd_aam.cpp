@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "aam/params_csv.hpp"
 #include "cli/clip_list.hpp"
@@ -104,6 +105,54 @@ int runAamTrain(const AamTrainArgs& args) {
                 100 * s.combinedVariance);
     std::printf("trained on %d shapes, %d textures; texture %dx%d (%d pixels inside the mesh), %zu triangles\n",
                 s.trainingShapes, s.trainingTextures, w.width(), w.height(), w.pixelCount(), w.triangles().size());
+    std::printf("wrote %s (%ld bytes)\n", args.output.c_str(), fileSize(args.output));
+    return 0;
+}
+
+void defineAamInterior(CLI::App& app, AamInteriorArgs& args) {
+    app.footer(
+        "Gives an AAM (or the AAM of a model file) the inside of the mouth drawn from real frames "
+        "(aam/mouth_interior.hpp): exemplars of the corpus's frames, chosen by the inner lips' shape, so that the "
+        "teeth read as teeth. Writes the same file with the interior added or replaced.");
+    defineModelAndCorpus(app, args.model, args.corpus);
+    app.add_option("-o,--output", args.output, "where to write the file")->type_name("OUT")->required();
+    defineClipChoice(app, args.clipIds, args.listFile, "train-list", "training");  // neither: all clips
+    app.add_option("--exemplars", args.exemplars, "interiors kept")
+        ->type_name("K")
+        ->check(CLI::Range(2, aam::MouthInterior::kMaxExemplars));
+}
+
+int runAamInterior(const AamInteriorArgs& args) {
+    io::Container file = io::Container::load(args.model);
+    const aam::AamModel model = aam::AamModel::load(file);
+    if (model.pointCount() != 68) throw std::runtime_error("the AAM has " + std::to_string(model.pointCount()) +
+                                                           " points: a mouth interior needs dlib's 68");
+    const io::Corpus corpus = io::loadCorpus(args.corpus);
+    const auto ids = selectClips(corpus, args.listFile, args.clipIds, 0);
+    std::vector<aam::MouthInterior::Sample> samples;
+    Progress progress("interiors", ids.size());
+    for (const std::string& id : ids) {
+        const io::CorpusClip& clip = *corpus.find(id);
+        const auto frames = face::readVideoFrames(clip.source);
+        for (Eigen::Index t = 0; t < clip.frames() && t < Eigen::Index(frames.size()); ++t) {
+            if (!clip.detected[t] || !clip.usable[t] || !clip.landmarks.row(t).allFinite()) continue;
+            const aam::Shape lm = clip.landmarks.row(t).transpose();
+            // The frame's lighting, removed as the AAM removes it from the face.
+            samples.push_back(aam::MouthInterior::sample(frames[size_t(t)], lm, model.project(lm, frames[size_t(t)]).light));
+        }
+        progress.advance();
+    }
+    progress.finish();
+    const aam::MouthInterior interior = aam::buildMouthInterior(samples, args.exemplars);
+    for (const auto& [name, a] : std::map<std::string, io::Array>(file.arrays()))
+        if (name.rfind("aam/interior/", 0) == 0) file.erase(name);
+    for (const auto& [key, v] : std::map<std::string, std::string>(file.allMeta()))
+        if (key.rfind("aam/interior/", 0) == 0) file.eraseMeta(key);
+    interior.save(file, "aam/interior/");
+    file.save(args.output);
+    std::printf("mouth interior: %d exemplars of %dx%d from %zu frames of %zu clips (key scale %.4f)\n",
+                interior.count(), aam::MouthInterior::kWidth, aam::MouthInterior::kHeight, samples.size(), ids.size(),
+                double(interior.keyScale()));
     std::printf("wrote %s (%ld bytes)\n", args.output.c_str(), fileSize(args.output));
     return 0;
 }

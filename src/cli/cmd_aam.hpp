@@ -1,5 +1,5 @@
 #pragma once
-// `mouthpiece aam train|fit|project|eval|grid`: the Active Appearance Model.
+// `mouthpiece aam train|interior|fit|project|eval|grid`: the Active Appearance Model.
 #include <optional>
 #include <string>
 
@@ -15,6 +15,12 @@ struct AamTrainArgs {
     double variance = 0.95;         // every PCA, unless overridden below
     std::optional<double> shapeVariance, textureVariance, combinedVariance;
     face::CorpusTrainOptions training;
+};
+
+struct AamInteriorArgs {
+    std::string model, corpus, output;
+    std::string clipIds, listFile;  // which clips (default: all)
+    int exemplars = 24;
 };
 
 struct AamFitArgs {
@@ -42,11 +48,13 @@ struct AamGridArgs {
 };
 
 void defineAamTrain(CLI::App& app, AamTrainArgs& args);
+void defineAamInterior(CLI::App& app, AamInteriorArgs& args);
 void defineAamFit(CLI::App& app, AamFitArgs& args);
 void defineAamProject(CLI::App& app, AamProjectArgs& args);
 void defineAamEval(CLI::App& app, AamEvalArgs& args);
 void defineAamGrid(CLI::App& app, AamGridArgs& args);
 int runAamTrain(const AamTrainArgs& args);
+int runAamInterior(const AamInteriorArgs& args);
 int runAamFit(const AamFitArgs& args);
 int runAamProject(const AamProjectArgs& args);
 int runAamEval(const AamEvalArgs& args);

@@ -44,6 +44,7 @@ public:
     CorpusArgs corpus;
     MfccArgs mfcc;
     AamTrainArgs aamTrain;
+    AamInteriorArgs aamInterior;
     AamFitArgs aamFit;
     AamProjectArgs aamProject;
     AamEvalArgs aamEval;

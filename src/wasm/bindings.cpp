@@ -4,6 +4,7 @@
 #include <emscripten/emscripten.h>
 #include <emscripten/val.h>
 
+#include <array>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -163,6 +164,29 @@ struct AvatarBatch {
 };
 
 // The avatar channels' names, in their order: { blendshapes: [...], visemes: [...] }.
+// The mouth interior for a GPU renderer (see web/index.d.ts, Interior).
+val interiorAppearance(const mp::aam::MouthInterior& interior) {
+    using mp::aam::MouthInterior;
+    const std::vector<uint8_t> images = mp::aam::interiorImages(interior);
+    std::vector<uint32_t> triangles;
+    for (const auto& t : interior.warp().triangles())
+        for (int v : t) triangles.push_back(uint32_t(MouthInterior::kInnerFirst + v));
+    const mp::io::MatrixRF keys = interior.keys();
+    val out = val::object();
+    out.set("width", interior.warp().width());
+    out.set("height", interior.warp().height());
+    out.set("count", interior.count());
+    out.set("exemplars", typedArrayCopy("Uint8Array", images.data(), images.size()));
+    out.set("firstPoint", MouthInterior::kInnerFirst);
+    out.set("texCoords", float32ArrayCopy(interior.warp().frameShape().data(), size_t(MouthInterior::kKeySize)));
+    out.set("triangles", typedArrayCopy("Uint32Array", triangles.data(), triangles.size()));
+    out.set("keys", float32ArrayCopy(keys.data(), size_t(keys.size())));
+    out.set("keyScale", interior.keyScale());
+    out.set("gain", interior.gain());
+    out.set("blend", MouthInterior::kBlend);
+    return out;
+}
+
 val avatarChannelNames() {
     val b = val::array(), v = val::array();
     for (const char* n : mp::synth::kBlendshapeNames) b.call<void>("push", std::string(n));
@@ -272,6 +296,26 @@ public:
             out.set("triangles", typedArrayCopy("Uint32Array", triangles.data(), triangles.size()));
             out.set("texture", texture);
             out.set("background", bg);
+            if (parts.interior) out.set("interior", interiorAppearance(*parts.interior));
+            return out;
+        });
+    }
+
+    // The exemplars the mouth interior blends for these landmarks (2 x 68
+    // floats): { index: Int32Array(3), weight: Float32Array(3) }, or null
+    // without an interior; the reference for the renderer's own choice.
+    val interiorBlend(const val& landmarks) const {
+        return rethrowAsJsError([&]() -> val {
+            const auto& interior = model_->drawn().interior();
+            if (!interior) return val::null();
+            std::vector<float> lm;
+            copyFromJs(landmarks, "Float32Array", "interiorBlend: landmarks", lm);
+            std::array<int, mp::aam::MouthInterior::kBlend> index{};
+            std::array<float, mp::aam::MouthInterior::kBlend> weight{};
+            interior->choose(Eigen::Map<const Eigen::VectorXf>(lm.data(), Eigen::Index(lm.size())), index, weight);
+            val out = val::object();
+            out.set("index", typedArrayCopy("Int32Array", index.data(), index.size()));
+            out.set("weight", float32ArrayCopy(weight.data(), weight.size()));
             return out;
         });
     }
@@ -397,6 +441,7 @@ EMSCRIPTEN_BINDINGS(mouthpiece) {
         .function("synthesize", &Model::synthesize)
         .function("hasAvatar", &Model::hasAvatar)
         .function("appearance", &Model::appearance)
+        .function("interiorBlend", &Model::interiorBlend)
         .function("textureFromParams", &Model::textureFromParams);
     emscripten::class_<SynthStream>("SynthStream")
         .constructor<const Model&, double>()

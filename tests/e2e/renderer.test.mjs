@@ -2,7 +2,8 @@
 // (random mean, basis, background): the texture the GPU rebuilds must equal
 // the CPU reconstruction, the canvas must show it warped onto the mesh over
 // the background, on WebGL2 and on the WebGL1 path, and the drawing buffer
-// must follow CSS size x devicePixelRatio.
+// must follow CSS size x devicePixelRatio. On the real model, the GPU's
+// texture and mouth interior match the core's.
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
@@ -114,48 +115,113 @@ test('the drawing buffer is CSS size x devicePixelRatio, the face keeps its aspe
   await context.close();
 });
 
-// The real model: the GPU's texture for synthesised parameters against the
-// core's own CPU texture (AamModel::textureFromParams through the bindings).
-test('real model: GPU texture = the core\'s textureFromParams for synthesised frames', async () => {
+// Runs `fn` in a page with the origin and the PCM of a held-out GRID clip (16 kHz).
+async function inPageWithClip(fn) {
   const tmp = tempDir();
   try {
     const pcm = readWav(extractWav(gridS1('bbaz4n'), 16000, path.join(tmp.dir, 'clip.wav'))).samples;
     const page = await browser.newPage();
     await page.goto(`${server.url}/web/demo/embed.html`);
-    const r = await page.evaluate(async ([origin, samples]) => {
-      const { createSynthesizer } = await import(`${origin}/web/index.mjs`);
-      const { FaceRenderer } = await import(`${origin}/web/renderer.mjs`);
-      const synth = await createSynthesizer({ model: `${origin}/models/grid-s1.mpm` });
-      const a = synth.appearance();
-      const out = synth.synthesize(Float32Array.from(samples), 16000);
-      const canvas = document.createElement('canvas');
-      canvas.style.cssText = 'width:360px;height:288px;display:block';
-      document.body.append(canvas);
-      const renderer = new FaceRenderer(canvas, a);
-      const P = a.paramCount, L = 2 * a.pointCount;
-      let worst = 0, inside = 0;
-      for (const f of [10, 35, 60]) {
-        const params = out.params.subarray(f * P, (f + 1) * P);
-        renderer.draw(params, out.landmarks.subarray(f * L, (f + 1) * L));
-        const gpu = renderer.readTexture();
-        const { rgb, pixels } = synth.textureFromParams(params);  // RGB at raster index pixels[k]
-        pixels.forEach((raster, k) => {
-          inside++;
-          for (let c = 0; c < 3; c++) {
-            const want = Math.round(Math.min(255, Math.max(0, rgb[3 * k + c])));
-            worst = Math.max(worst, Math.abs(gpu[4 * raster + c] - want));
-          }
-        });
-      }
-      synth.dispose();
-      return { worst, inside };
-    }, [server.url, Array.from(pcm)]);
-    assert.ok(r.inside > 1000, `${r.inside} texels inside the mesh`);
-    assert.ok(r.worst <= 1, `GPU texture differs from the core's by ${r.worst} levels`);
-    await page.close();
+    try {
+      return await page.evaluate(fn, [server.url, Array.from(pcm)]);
+    } finally {
+      await page.close();
+    }
   } finally {
     tmp.remove();
   }
+}
+
+// The real model: the GPU's texture for synthesised parameters against the
+// core's own CPU texture (AamModel::textureFromParams through the bindings).
+test('real model: GPU texture = the core\'s textureFromParams for synthesised frames', async () => {
+  const r = await inPageWithClip(async ([origin, samples]) => {
+    const { createSynthesizer } = await import(`${origin}/web/index.mjs`);
+    const { FaceRenderer } = await import(`${origin}/web/renderer.mjs`);
+    const synth = await createSynthesizer({ model: `${origin}/models/grid-s1.mpm` });
+    const a = synth.appearance();
+    const out = synth.synthesize(Float32Array.from(samples), 16000);
+    const canvas = document.createElement('canvas');
+    canvas.style.cssText = 'width:360px;height:288px;display:block';
+    document.body.append(canvas);
+    const renderer = new FaceRenderer(canvas, a);
+    const P = a.paramCount, L = 2 * a.pointCount;
+    let worst = 0, inside = 0;
+    for (const f of [10, 35, 60]) {
+      const params = out.params.subarray(f * P, (f + 1) * P);
+      renderer.draw(params, out.landmarks.subarray(f * L, (f + 1) * L));
+      const gpu = renderer.readTexture();
+      const { rgb, pixels } = synth.textureFromParams(params);  // RGB at raster index pixels[k]
+      pixels.forEach((raster, k) => {
+        inside++;
+        for (let c = 0; c < 3; c++) {
+          const want = Math.round(Math.min(255, Math.max(0, rgb[3 * k + c])));
+          worst = Math.max(worst, Math.abs(gpu[4 * raster + c] - want));
+        }
+      });
+    }
+    synth.dispose();
+    return { worst, inside };
+  });
+  assert.ok(r.inside > 1000, `${r.inside} texels inside the mesh`);
+  assert.ok(r.worst <= 1, `GPU texture differs from the core's by ${r.worst} levels`);
+});
+
+test('real model: the mouth interior is the core\'s choice of exemplars, drawn only between the inner lips', async () => {
+  const r = await inPageWithClip(async ([origin, samples]) => {
+    const { createSynthesizer } = await import(`${origin}/web/index.mjs`);
+    const { FaceRenderer } = await import(`${origin}/web/renderer.mjs`);
+    const synth = await createSynthesizer({ model: `${origin}/models/grid-s1.mpm` });
+    const a = synth.appearance();
+    const inner = a.interior;
+    const out = synth.synthesize(Float32Array.from(samples), 16000);
+    const P = a.paramCount, L = 2 * a.pointCount;
+    // The frame whose inner lips part most (62 over 66).
+    let f = 0;
+    const gap = (t) => out.landmarks[t * L + 2 * 66 + 1] - out.landmarks[t * L + 2 * 62 + 1];
+    for (let t = 0; t < out.frames; t++) if (gap(t) > gap(f)) f = t;
+    const params = out.params.subarray(f * P, (f + 1) * P), landmarks = out.landmarks.subarray(f * L, (f + 1) * L);
+    const draw = (appearance) => {
+      const canvas = document.createElement('canvas');
+      canvas.style.cssText = `width:${a.frameWidth}px;height:${a.frameHeight}px;display:block`;
+      document.body.append(canvas);
+      const renderer = new FaceRenderer(canvas, appearance);
+      renderer.draw(params, landmarks);
+      return { interior: renderer.readInterior(), canvas: renderer.readCanvas() };
+    };
+    const withInterior = draw(a), without = draw({ ...a, interior: undefined });
+    // The GPU's blend against the core's choice of exemplars and weights.
+    const { index, weight } = synth.interiorBlend(landmarks);
+    const n = inner.width * inner.height;
+    let worst = 0, texels = 0;
+    for (let i = 0; i < n; i++) {
+      if (inner.exemplars[4 * i + 3] === 0) continue;
+      texels++;
+      for (let c = 0; c < 3; c++) {
+        let v = 0;
+        index.forEach((k, j) => { v += weight[j] * inner.exemplars[(k * n + i) * 4 + c]; });
+        worst = Math.max(worst, Math.abs(withInterior.interior[4 * i + c] - Math.min(255, Math.round(v * inner.gain))));
+      }
+    }
+    // Canvas pixels that changed, and how far outside the inner lips' box.
+    const xs = [], ys = [];
+    for (let p = 60; p < 68; p++) xs.push(landmarks[2 * p]), ys.push(landmarks[2 * p + 1]);
+    const box = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+    const { width, pixels } = withInterior.canvas;
+    let changed = 0, outside = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      if (Math.max(...[0, 1, 2].map((c) => Math.abs(pixels[i + c] - without.canvas.pixels[i + c]))) <= 1) continue;
+      changed++;
+      const x = (i / 4) % width, y = Math.floor(i / 4 / width);
+      if (x < box[0] - 1 || x > box[1] + 1 || y < box[2] - 1 || y > box[3] + 1) outside++;
+    }
+    synth.dispose();
+    return { worst, texels, changed, outside, gap: gap(f) };
+  });
+  assert.ok(r.texels > 500, `${r.texels} interior texels`);
+  assert.ok(r.worst <= 1, `the GPU's interior differs from the core's blend by ${r.worst} levels`);
+  assert.ok(r.changed > 20, `the interior changed ${r.changed} canvas pixels (inner lips ${r.gap} px apart)`);
+  assert.equal(r.outside, 0, `${r.outside} changed pixels outside the inner lips`);
 });
 
 test('a lost WebGL context is rebuilt when restored', async () => {

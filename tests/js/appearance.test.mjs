@@ -7,6 +7,7 @@ import path from 'node:path';
 import { after, before, test } from 'node:test';
 
 import { createSynthesizer } from '../../web/index.mjs';
+import { interiorBlend } from '../../web/renderer.mjs';
 import { extractWav, gridS1, modelPath, readWav, tempDir } from './helpers.mjs';
 
 let tmp, synth, app, frames;
@@ -91,4 +92,29 @@ test('mean + sum of params * basisScale * basis gives the AAM texture, alpha mar
   }
   for (let p = 0; p < P; p++)
     for (let i = 3; i < plane; i += 4) if (tex.basis[p * plane + i] !== 0) assert.fail(`basis ${p} alpha at ${i} is not 0`);
+});
+
+test('the mouth interior: its layout, and the renderer chooses its exemplars as the core does', () => {
+  const inner = app.interior;
+  assert.ok(inner, 'the shipped model has a mouth interior');
+  const { width: w, height: h, count: K } = inner;
+  assert.equal(inner.exemplars.length, K * w * h * 4);
+  assert.equal(inner.keys.length, K * 16);
+  assert.equal(inner.texCoords.length, 16);
+  assert.ok(inner.triangles.every((i) => i >= inner.firstPoint && i < inner.firstPoint + 8));
+  for (let i = 3; i < inner.exemplars.length; i += 4) {
+    const a = inner.exemplars[i];
+    assert.ok(a === 0 || a === 255);
+    if (a === 0) assert.equal(inner.exemplars[i - 1] + inner.exemplars[i - 2] + inner.exemplars[i - 3], 0);
+  }
+  let blended = 0;
+  for (let t = 0; t < frames.frames; t += 3) {
+    const landmarks = frames.landmarks.subarray(t * 2 * app.pointCount, (t + 1) * 2 * app.pointCount);
+    const core = synth.interiorBlend(landmarks);
+    const mine = interiorBlend(inner, landmarks);
+    assert.deepEqual(Array.from(mine.index), Array.from(core.index), `frame ${t}`);
+    mine.weight.forEach((v, j) => assert.ok(Math.abs(v - core.weight[j]) < 1e-5, `frame ${t}, weight ${j}: ${v} vs ${core.weight[j]}`));
+    if (core.weight[1] > 0.05) blended++;
+  }
+  assert.ok(blended > 0, 'some frames blend more than one exemplar');
 });

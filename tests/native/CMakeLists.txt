@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(mp_tests
   test_container.cpp
   test_aam.cpp
+  test_aam_interior.cpp
   test_corpus.cpp
   test_face.cpp
   test_media_audio_file.cpp

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "aam/image.hpp"
+#include "aam/mouth_interior.hpp"
 #include "eval/metrics.hpp"
 #include "face/corpus_aam.hpp"
 #include "face/face_builder.hpp"
@@ -73,9 +75,13 @@ Eigen::VectorXd energyEnvelope(const media::AudioData& a, long frames, double fp
 struct Scores {
     double r = 0, psnr = 0, ssim = 0, mouthPsnr = 0, mouthSsim = 0;
     double mouthDetail = 0;  // the drawn mouth region's detail over the real one's (1: as sharp)
+    // Inside the lips (the canonical interior raster, frames whose real mouth is open), drawn
+    // with the model's mouth interior and without it (the AAM texture's own): PSNR and detail ratio.
+    std::array<double, 2> interiorPsnr{}, interiorDetail{};
     void add(const Scores& o, double w) {
         r += w * o.r, psnr += w * o.psnr, ssim += w * o.ssim, mouthPsnr += w * o.mouthPsnr, mouthSsim += w * o.mouthSsim;
         mouthDetail += w * o.mouthDetail;
+        for (int k = 0; k < 2; ++k) interiorPsnr[k] += w * o.interiorPsnr[k], interiorDetail[k] += w * o.interiorDetail[k];
     }
 };
 
@@ -136,11 +142,31 @@ Scores score(const synth::Model& m, const synth::SynthResult& r, const std::stri
     media::RgbFrame f;
     const aam::PiecewiseAffineWarp& warp = m.drawn().warp();
     Eigen::VectorXf texture(warp.textureSize());
-    long n = 0;
+    long n = 0, open = 0;
     double realDetail = 0, drawnDetail = 0;
+    aam::AamModel withoutInterior = m.drawn();
+    withoutInterior.setInterior(std::nullopt);
+    const aam::PiecewiseAffineWarp& inner = aam::MouthInterior::canonicalWarp();
+    std::array<double, 2> interiorReal{}, interiorDrawn{};
     for (long t = 0; t < T && video.next(f); ++t) {
         if (t < first || !track.points.row(t).allFinite()) continue;
-        warp.sample(face::frameImage(f), track.points.row(t).transpose(), texture.data());
+        const aam::Image frame = face::frameImage(f);
+        const aam::Shape realShape = track.points.row(t).transpose();
+        // Inner lips parted by 3 pixels or more (62 over 66): there is an interior to see.
+        if (std::abs(realShape[2 * 66 + 1] - realShape[2 * 62 + 1]) >= 3) {
+            std::vector<uint8_t> innerMask;
+            const aam::Image a = textureImage(inner, aam::MouthInterior::sample(frame, realShape, {}).texture, innerMask);
+            const Eigen::VectorXf c = r.params.row(4 * t + 2).transpose();
+            const aam::Shape drawnShape = r.landmarks.row(4 * t + 2).transpose();
+            for (int k = 0; k < 2; ++k) {
+                const aam::Image face = (k == 0 ? m.drawn() : withoutInterior).render(c);
+                const aam::Image b = textureImage(inner, aam::MouthInterior::sample(face, drawnShape, {}).texture, innerMask);
+                s.interiorPsnr[size_t(k)] += aam::psnr(a, b, innerMask);
+                interiorReal[size_t(k)] += detail(a, innerMask), interiorDrawn[size_t(k)] += detail(b, innerMask);
+            }
+            ++open;
+        }
+        warp.sample(frame, realShape, texture.data());
         std::vector<uint8_t> mask;
         const aam::Image a = textureImage(warp, texture, mask);
         const aam::Image b = textureImage(warp, m.drawn().textureFromParams(Eigen::VectorXf(r.params.row(4 * t + 2).transpose())), mask);
@@ -154,6 +180,10 @@ Scores score(const synth::Model& m, const synth::SynthResult& r, const std::stri
     }
     for (double* v : {&s.psnr, &s.ssim, &s.mouthPsnr, &s.mouthSsim}) *v /= double(std::max(1L, n));
     s.mouthDetail = realDetail > 0 ? drawnDetail / realDetail : 0;
+    for (size_t k = 0; k < 2; ++k) {
+        s.interiorPsnr[k] /= double(std::max(1L, open));
+        s.interiorDetail[k] = interiorReal[k] > 0 ? interiorDrawn[k] / interiorReal[k] : 0;
+    }
     return s;
 }
 
@@ -175,19 +205,23 @@ std::string firstPart(const std::string& clip, double seconds, const std::string
 
 // The model's own face driven by each clip's audio, scored over the whole clip.
 int ownFace(const synth::Model& model, const std::vector<std::string>& clips, face::FaceTracker& tracker) {
-    std::printf("the model's own face, whole clips\n%-8s %5s %5s %5s %5s %5s %6s\n", "clip", "r", "PSNR", "SSIM", "mPSNR",
-                "mSSIM", "detail");
+    std::printf("the model's own face, whole clips; inside the lips with the mouth interior and without (the texture's)\n"
+                "%-8s %5s %5s %5s %5s %5s %6s %6s %6s %6s %6s\n", "clip", "r", "PSNR", "SSIM", "mPSNR", "mSSIM", "detail",
+                "iPSNR", "iDet", "iPSNR-", "iDet-");
+    const auto row = [](const std::string& name, const Scores& s) {
+        std::printf("%-8s %5.3f %5.2f %5.3f %5.2f %5.3f %6.3f %6.2f %6.3f %6.2f %6.3f\n", name.c_str(), s.r, s.psnr, s.ssim,
+                    s.mouthPsnr, s.mouthSsim, s.mouthDetail, s.interiorPsnr[0], s.interiorDetail[0], s.interiorPsnr[1],
+                    s.interiorDetail[1]);
+    };
     Scores mean;
     for (const std::string& clip : clips) {
         const media::AudioData audio = media::readAudio(clip);
         const Scores s = score(model, synth::synthesize(model, audio.samples.data(), audio.samples.size(), audio.sampleRate),
                                clip, tracker.track(clip), 0);
-        std::printf("%-8s %5.3f %5.2f %5.3f %5.2f %5.3f %6.3f\n", stem(clip).c_str(), s.r, s.psnr, s.ssim, s.mouthPsnr,
-                    s.mouthSsim, s.mouthDetail);
+        row(stem(clip), s);
         mean.add(s, 1.0 / double(clips.size()));
     }
-    std::printf("%-8s %5.3f %5.2f %5.3f %5.2f %5.3f %6.3f\n", "mean", mean.r, mean.psnr, mean.ssim, mean.mouthPsnr,
-                mean.mouthSsim, mean.mouthDetail);
+    row("mean", mean);
     return 0;
 }
 
