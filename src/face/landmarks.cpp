@@ -194,9 +194,18 @@ std::vector<Eigen::VectorXf> FaceTracker::facesIn(const aam::Image& image) {
     const uint8_t* p = image.rgb.data();
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x, p += 3) img[y][x] = static_cast<unsigned char>((unsigned(p[0]) + p[1] + p[2]) / 3);
+    // A small image is searched at twice its size (dlib's detector takes no
+    // upsampling count: its second argument is an offset to its threshold).
     constexpr long kSmall = 800;  // pixels on the long side
-    const unsigned upsample = std::max(image.width, image.height) < kSmall ? 1 : 0;
-    std::vector<dlib::rectangle> boxes = impl_->detector(img, upsample);
+    std::vector<dlib::rectangle> boxes;
+    if (std::max(image.width, image.height) < kSmall) {
+        Gray up;
+        const dlib::pyramid_down<2> down;
+        dlib::pyramid_up(img, up, down);
+        for (const auto& r : impl_->detector(up)) boxes.push_back(down.rect_down(r));
+    } else {
+        boxes = impl_->detector(img);
+    }
     std::sort(boxes.begin(), boxes.end(), [](const auto& a, const auto& b) { return a.area() > b.area(); });
     std::vector<Eigen::VectorXf> faces;
     for (const auto& box : boxes) {

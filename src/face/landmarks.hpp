@@ -60,8 +60,9 @@ public:
     LandmarkTrack track(const std::string& videoPath, Progress* progress = nullptr);
 
     // Every frontal face of a still image, largest first, as 136 landmark
-    // coordinates in its pixels. A small image is searched at twice its size
-    // too (the detector finds faces from about 80 pixels wide).
+    // coordinates in its pixels. An image under 800 pixels on its long side is
+    // searched at twice its size (the detector finds faces from about 80
+    // pixels wide).
     std::vector<Eigen::VectorXf> facesIn(const aam::Image& image);
 
 private:

@@ -3,8 +3,9 @@
 // its frame with the lips most nearly closed; a face from a photo has the
 // tracker's landmarks; at the model's rest the retargeted face is the photo
 // itself; driven by the person's own voice its mouth opens with the model's
-// and with the person's tracked mouth; bad pictures (no face, two faces, too
-// small, cut off, too large) and bad face files are refused with the reason.
+// and with the person's tracked mouth; a small frontal portrait is found; bad
+// pictures (no face, two faces, too small, cut off, a profile, a three-quarter
+// view, too large) and bad face files are refused with the reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,6 +114,17 @@ TEST(Face, BadPicturesAreRefusedWithTheReason) {
     const int chin = int(track.points(40, 2 * 8 + 1));
     EXPECT_NE(photoError(aam::crop(photo, 0, 0, photo.width, chin - 10)).find("cut off"), std::string::npos);
 
+    // Strangers' portraits (tests/fixtures/portraits, CC0): a profile and a three-quarter view.
+    const auto portrait = [](const std::string& name) {
+        const std::vector<uint8_t> bytes = io::readFile(test::fixture("portraits/" + name));
+        return aam::decodeImage(bytes.data(), bytes.size());
+    };
+    const std::string profile = photoError(portrait("profile-064.jpg"));
+    EXPECT_NE(profile.find("no face found"), std::string::npos) << profile;
+    EXPECT_NE(profile.find("a profile"), std::string::npos) << profile;
+    const std::string turned = photoError(portrait("three-quarter-058.jpg"));
+    EXPECT_NE(turned.find("turned to the side"), std::string::npos) << turned;
+
     // A file too large to decode is refused from its header.
     const std::string huge = test::tempPath("huge.png");
     aam::Image wide(1, 1);
@@ -130,6 +142,31 @@ TEST(Face, BadPicturesAreRefusedWithTheReason) {
         "face-blue.mpg", {"-f", "lavfi", "-i", "color=c=blue:s=360x288:d=1:r=25", "-c:v", "mpeg1video"});
     EXPECT_NE(errorOf([&] { face::faceFromFile(blue, tracker(), report); }).find("no usable face in any of the video's 25"),
               std::string::npos);
+}
+
+// A small photo is searched at twice its size: a frontal portrait of 256 x 256
+// (a stranger's, CC0) whose face dlib finds only there. Its landmarks lie as a
+// face's do: eyes level and apart, the nose tip between them, the mouth below.
+TEST(Face, ASmallFrontalPortraitIsFound) {
+    const std::vector<uint8_t> bytes = io::readFile(test::fixture("portraits/frontal-071.jpg"));
+    const aam::Image photo = aam::decodeImage(bytes.data(), bytes.size());
+    const std::vector<Eigen::VectorXf> faces = tracker().facesIn(photo);
+    ASSERT_EQ(faces.size(), 1u);
+    const Eigen::VectorXf& lm = faces[0];
+    const auto mean = [&](int first, int end) {
+        Eigen::Vector2f c = Eigen::Vector2f::Zero();
+        for (int i = first; i < end; ++i) c += Eigen::Vector2f(lm[2 * i], lm[2 * i + 1]);
+        return Eigen::Vector2f(c / float(end - first));
+    };
+    const Eigen::Vector2f right = mean(36, 42), left = mean(42, 48), nose(lm[60], lm[61]), mouth = mean(48, 68);
+    const float eyes = (left - right).norm();
+    EXPECT_GT(eyes, 40);
+    EXPECT_LT(std::abs(left.y() - right.y()), 0.2f * eyes);
+    EXPECT_GT(nose.x(), right.x());
+    EXPECT_LT(nose.x(), left.x());
+    EXPECT_GT(mouth.y(), nose.y());
+    face::FaceReport report;
+    EXPECT_EQ(errorOf([&] { face::faceFromPhoto(photo, tracker(), report); }), "");
 }
 
 TEST(Face, AVideoWhoseFaceLeavesThePictureReportsTheGap) {
