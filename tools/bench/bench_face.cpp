@@ -287,6 +287,11 @@ int main(int argc, char** argv) {
     std::printf("%-8s %8.3f", "mean", meanE);
     for (const Scores& x : mean) std::printf(" | %5.3f %5.2f %5.3f %5.2f %5.3f", x.r, x.psnr, x.ssim, x.mouthPsnr, x.mouthSsim);
     std::printf("\n");
+    std::printf("inside the lips (frames whose real lips part by 3 px or more), mean: PSNR and detail over the real "
+                "interior's, with the face's mouth interior / without it (the texture's own)\n");
+    for (int k = 0; k < 3; ++k)
+        std::printf("  %-22s %6.2f dB %6.3f / %6.2f dB %6.3f\n", kinds[k], mean[size_t(k)].interiorPsnr[0],
+                    mean[size_t(k)].interiorDetail[0], mean[size_t(k)].interiorPsnr[1], mean[size_t(k)].interiorDetail[1]);
 
     if (!gridPath.empty()) {
         // Rows: the first three clips' faces and the last clip's middle frame as a photo; columns: 8 moments.
