@@ -327,6 +327,7 @@ export class FaceRenderer {
       const framebuffer = gl.createFramebuffer();
       gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
       gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, target, 0);
+      if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) throw new Error('WebGL cannot render to an RGBA texture here');
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       this.interior = {
         pass: program(gl, TEXTURE_VS, INTERIOR_FS, ['aCorner']),

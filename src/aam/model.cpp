@@ -240,7 +240,8 @@ AamModel AamModel::load(const io::Container& c, const std::string& prefix) {
         f.fail("background_png", e.what());
     }
     if (f.hasMeta("interior/width")) {
-        if (points != 68) f.fail("interior/width", "is there, but the interior needs dlib's 68 points, not " + std::to_string(points));
+        if (points != 68)
+            f.fail("interior/width", "is there, but the interior needs dlib's 68 points, not " + std::to_string(points));
         p.interior = MouthInterior::load(io::Fields(c, prefix + "interior/"));
     }
     try {

@@ -70,7 +70,8 @@ public:
         Image background;
         AamStats stats;
         int basisBits = 8;              // quantisation of textureBasis when saved (8 or 16)
-        // The inside of the mouth drawn over the texture from real frames (aam/mouth_interior.hpp); none: the texture's own.
+        // The inside of the mouth drawn over the texture from real frames
+        // (aam/mouth_interior.hpp); none: the texture's own.
         std::optional<MouthInterior> interior;
     };
 

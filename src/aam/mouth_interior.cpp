@@ -152,9 +152,11 @@ MouthInterior MouthInterior::load(const io::Fields& f) {
                             std::to_string(kWidth) + "x" + std::to_string(kHeight));
     const float keyScale = float(f.real("key_scale", 1e-6, 1e3));
     const float gain = float(f.real("gain", 1e-3, 1e3));
-    Eigen::MatrixXf keys = f.matrix("keys", Extent::between(1, kMaxExemplars), Extent::exactly(kKeySize, "2 x 8 points"));
-    const io::Array& e = f.array("exemplars", {Extent::exactly(keys.rows(), "the keys"),
-                                               Extent::exactly(canonicalWarp().textureSize(), "3 x the mouth's pixels")});
+    Eigen::MatrixXf keys =
+        f.matrix("keys", Extent::between(1, kMaxExemplars), Extent::exactly(kKeySize, "2 x 8 points"));
+    const io::Array& e =
+        f.array("exemplars", {Extent::exactly(keys.rows(), "the keys"),
+                              Extent::exactly(canonicalWarp().textureSize(), "3 x the mouth's pixels")});
     if (e.dtype != io::DType::U8) f.fail("exemplars", "is not u8 bytes");
     return MouthInterior(e.bytes, std::move(keys), keyScale, gain);
 }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -225,7 +225,8 @@ AamModel retarget(const AamModel& source, const Eigen::VectorXf& rest, const Ima
             }
         // And their own teeth and tongue, as sharp as their video.
         std::vector<MouthInterior::Sample> samples;
-        for (const FaceFrame& f : mouthFrames) samples.push_back(MouthInterior::sample(f.image, f.landmarks, Photometric{}));
+        for (const FaceFrame& f : mouthFrames)
+            samples.push_back(MouthInterior::sample(f.image, f.landmarks, Photometric{}));
         interior = buildMouthInterior(samples, options.interiorExemplars);
     }
 

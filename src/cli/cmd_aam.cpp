@@ -4,7 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <string>
+#include <vector>
 
 #include "aam/params_csv.hpp"
 #include "cli/clip_list.hpp"
@@ -138,17 +139,23 @@ int runAamInterior(const AamInteriorArgs& args) {
             if (!clip.detected[t] || !clip.usable[t] || !clip.landmarks.row(t).allFinite()) continue;
             const aam::Shape lm = clip.landmarks.row(t).transpose();
             // The frame's lighting, removed as the AAM removes it from the face.
-            samples.push_back(aam::MouthInterior::sample(frames[size_t(t)], lm, model.project(lm, frames[size_t(t)]).light));
+            const aam::Image& frame = frames[size_t(t)];
+            samples.push_back(aam::MouthInterior::sample(frame, lm, model.project(lm, frame).light));
         }
         progress.advance();
     }
     progress.finish();
     const aam::MouthInterior interior = aam::buildMouthInterior(samples, args.exemplars);
-    for (const auto& [name, a] : std::map<std::string, io::Array>(file.arrays()))
-        if (name.rfind("aam/interior/", 0) == 0) file.erase(name);
-    for (const auto& [key, v] : std::map<std::string, std::string>(file.allMeta()))
-        if (key.rfind("aam/interior/", 0) == 0) file.eraseMeta(key);
-    interior.save(file, "aam/interior/");
+    // Replaces an interior the file already has.
+    const std::string prefix = "aam/interior/";
+    std::vector<std::string> arrays, meta;
+    for (const auto& entry : file.arrays())
+        if (entry.first.rfind(prefix, 0) == 0) arrays.push_back(entry.first);
+    for (const auto& entry : file.allMeta())
+        if (entry.first.rfind(prefix, 0) == 0) meta.push_back(entry.first);
+    for (const std::string& name : arrays) file.erase(name);
+    for (const std::string& key : meta) file.eraseMeta(key);
+    interior.save(file, prefix);
     file.save(args.output);
     std::printf("mouth interior: %d exemplars of %dx%d from %zu frames of %zu clips (key scale %.4f)\n",
                 interior.count(), aam::MouthInterior::kWidth, aam::MouthInterior::kHeight, samples.size(), ids.size(),

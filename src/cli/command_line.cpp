@@ -35,7 +35,8 @@ CommandLine::CommandLine() : app_("mouthpiece: speech-driven facial animation (s
     add(app_, "corpus", "build a training corpus (landmarks + MFCC per clip) from videos", corpus, defineCorpus,
         runCorpus);
     add(app_, "mfcc", "compute MFCC features of an audio or video file (CSV)", mfcc, defineMfcc, runMfcc);
-    CLI::App* aam = app_.add_subcommand("aam", "Active Appearance Model: train, add the mouth interior, fit, project a corpus, evaluate");
+    CLI::App* aam = app_.add_subcommand(
+        "aam", "Active Appearance Model: train, add the mouth interior, fit, project a corpus, evaluate");
     add(*aam, "train", "train an AAM on a corpus", aamTrain, defineAamTrain, runAamTrain);
     add(*aam, "interior", "add the inside of the mouth, from a corpus's frames, to an AAM or model", aamInterior,
         defineAamInterior, runAamInterior);

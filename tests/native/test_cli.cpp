@@ -212,6 +212,17 @@ TEST(Cli, AamSubcommands) {
     expectRefused("aam train c.corpus -o a.aam --texture-frames 2", "--texture-frames: must be >= 3");
     expectRefused("aam train c.corpus -o a.aam --basis-bits 12", "--basis-bits");
 
+    const auto i = parse("aam interior m.mpm c.corpus -o m2.mpm --clips a,b --exemplars 12");
+    EXPECT_EQ(i->chosen(), "aam interior");
+    EXPECT_EQ(i->aamInterior.model, "m.mpm");
+    EXPECT_EQ(i->aamInterior.corpus, "c.corpus");
+    EXPECT_EQ(i->aamInterior.output, "m2.mpm");
+    EXPECT_EQ(i->aamInterior.clipIds, "a,b");
+    EXPECT_EQ(i->aamInterior.exemplars, 12);
+    EXPECT_EQ(parse("aam interior m.mpm c.corpus -o m2.mpm")->aamInterior.exemplars, 24);
+    expectRefused("aam interior m.mpm c.corpus -o m2.mpm --exemplars 1", "--exemplars");
+    expectRefused("aam interior m.mpm c.corpus", "--output is required");
+
     const auto f = parse("aam fit a.aam v.mpg --landmarks lm.csv -o p.csv --method project --shapes s.csv");
     EXPECT_EQ(f->chosen(), "aam fit");
     EXPECT_EQ(f->aamFit.video, "v.mpg");
