@@ -44,7 +44,7 @@ namespace mp::aam {
 struct RetargetOptions {
     float maxTextureScale = 3;  // the texture frame's size over the source's, at most
     float ridge = 0.1f;         // the regression's penalty, in units of the mouth shapes' mean variance
-    int interiorExemplars = 24;  // from the person's frames: their mouth's interior (aam/mouth_interior.hpp)
+    int interiorExemplars = 12;  // from the person's frames: their mouth's interior (aam/mouth_interior.hpp), as the CLI's default
 };
 
 constexpr size_t kMinMouthFrames = 8;  // the fewest frames of the person's own mouth retarget takes

@@ -20,7 +20,7 @@ struct AamTrainArgs {
 struct AamInteriorArgs {
     std::string model, corpus, output;
     std::string clipIds, listFile;  // which clips (default: all)
-    int exemplars = 24;
+    int exemplars = 12;
 };
 
 struct AamFitArgs {

@@ -219,7 +219,7 @@ TEST(Cli, AamSubcommands) {
     EXPECT_EQ(i->aamInterior.output, "m2.mpm");
     EXPECT_EQ(i->aamInterior.clipIds, "a,b");
     EXPECT_EQ(i->aamInterior.exemplars, 12);
-    EXPECT_EQ(parse("aam interior m.mpm c.corpus -o m2.mpm")->aamInterior.exemplars, 24);
+    EXPECT_EQ(parse("aam interior m.mpm c.corpus -o m2.mpm")->aamInterior.exemplars, 12);
     expectRefused("aam interior m.mpm c.corpus -o m2.mpm --exemplars 1", "--exemplars");
     expectRefused("aam interior m.mpm c.corpus", "--output is required");
 
@@ -258,7 +258,7 @@ TEST(Cli, AamSubcommands) {
     expectRefused("aam grid a.aam c.corpus -o g.png", "--clip is required");
     expectRefused("aam grid a.aam c.corpus --clip x -o g.png --frames 0", "--frames: must be >= 1");
 
-    expectRefused("aam", "a subcommand is required, one of: train, fit, project, eval, grid");
+    expectRefused("aam", "a subcommand is required, one of: train, interior, fit, project, eval, grid");
     expectRefused("aam paint a.aam", "paint");
 }
 
