@@ -40,6 +40,13 @@ export function createContext(canvas, maxVersion = 2) {
 
 const WEIGHTS_PER_VEC = 4;
 
+// Where tile `tile` of an atlas (row-major, uTilesPerRow across, tiles of uTexSize) begins, texels.
+const TILE_ORIGIN = `
+vec2 tileOrigin(float tile) {
+  float row = floor(tile / uTilesPerRow);
+  return vec2(tile - row * uTilesPerRow, row) * uTexSize;
+}`;
+
 const TEXTURE_VS = `
 attribute vec2 aCorner;
 void main() { gl_Position = vec4(aCorner, 0.0, 1.0); }`;
@@ -59,11 +66,10 @@ uniform vec2 uTexSize;
 uniform vec2 uAtlasSize;
 uniform float uTilesPerRow;
 uniform vec4 uWeights[${vecCount}];
+${TILE_ORIGIN}
 
 vec3 basisTexel(float tile, vec2 texel) {
-  float row = floor(tile / uTilesPerRow);
-  vec2 origin = vec2(tile - row * uTilesPerRow, row) * uTexSize;
-  return texture2D(uBasis, (origin + texel) / uAtlasSize).rgb * 255.0 - 128.0;
+  return texture2D(uBasis, (tileOrigin(tile) + texel) / uAtlasSize).rgb * 255.0 - 128.0;
 }
 
 void main() {
@@ -94,11 +100,10 @@ uniform float uTilesPerRow;
 uniform vec3 uTiles;
 uniform vec3 uWeights;
 uniform float uGain;
+${TILE_ORIGIN}
 
 vec4 tileTexel(float tile) {
-  float row = floor(tile / uTilesPerRow);
-  vec2 origin = vec2(tile - row * uTilesPerRow, row) * uTexSize;
-  return texture2D(uAtlas, (origin + gl_FragCoord.xy) / uAtlasSize);
+  return texture2D(uAtlas, (tileOrigin(tile) + gl_FragCoord.xy) / uAtlasSize);
 }
 
 void main() {
@@ -164,43 +169,40 @@ function texture(gl, width, height, pixels, filter) {
   return t;
 }
 
-// The basis images as tiles of one atlas (row-major, `tilesPerRow` across),
-// biased to unsigned bytes; tiles beyond P (padding to a multiple of 4) are zero.
-export function basisAtlas(tex, paramCount, maxTextureSize) {
-  const { width: w, height: h } = tex;
-  const tiles = Math.ceil(paramCount / WEIGHTS_PER_VEC) * WEIGHTS_PER_VEC;
-  const tilesPerRow = Math.min(tiles, Math.floor(maxTextureSize / w));
-  const rows = Math.ceil(tiles / tilesPerRow);
+// `count` RGBA images of w x h (image i at offset i*w*h*4 of `images`) as
+// tiles of one atlas: `places` tiles (at least count), row-major, as many
+// across as the GPU's texture size allows; each byte mapped by `toByte`,
+// places past count left at `fill`. `what` names the images in the error.
+function tileAtlas({ images, count, places = count, width: w, height: h, fill = 0, toByte = null }, maxTextureSize, what) {
+  const tilesPerRow = Math.min(places, Math.floor(maxTextureSize / w));
+  const rows = Math.ceil(places / tilesPerRow);
   if (tilesPerRow < 1 || rows * h > maxTextureSize) {
-    throw new Error(`the model's texture basis (${paramCount} images of ${w}x${h}) does not fit in this GPU's ${maxTextureSize}px textures`);
+    throw new Error(`the model's ${what} (${count} images of ${w}x${h}) does not fit in this GPU's ${maxTextureSize}px textures`);
   }
   const width = tilesPerRow * w, height = rows * h;
-  const pixels = new Uint8Array(width * height * 4).fill(128);
-  const image = w * h * 4;
-  for (let p = 0; p < paramCount; p++) {
-    const x0 = (p % tilesPerRow) * w, y0 = Math.floor(p / tilesPerRow) * h;
+  const pixels = new Uint8Array(width * height * 4).fill(fill);
+  for (let k = 0; k < count; k++) {
+    const x0 = (k % tilesPerRow) * w, y0 = Math.floor(k / tilesPerRow) * h;
     for (let y = 0; y < h; y++) {
-      const src = p * image + y * w * 4, dst = ((y0 + y) * width + x0) * 4;
-      for (let i = 0; i < w * 4; i++) pixels[dst + i] = tex.basis[src + i] + 128;
+      const row = images.subarray((k * h + y) * w * 4, (k * h + y + 1) * w * 4), dst = ((y0 + y) * width + x0) * 4;
+      if (toByte) for (let i = 0; i < row.length; i++) pixels[dst + i] = toByte(row[i]);
+      else pixels.set(row, dst);
     }
   }
   return { width, height, tilesPerRow, pixels };
 }
 
-// The interior's exemplars as tiles of one atlas, as basisAtlas lays out the basis.
-function interiorAtlas(interior, maxTextureSize) {
-  const { width: w, height: h, count } = interior;
-  const tilesPerRow = Math.max(1, Math.min(count, Math.floor(maxTextureSize / w)));
-  const rows = Math.ceil(count / tilesPerRow);
-  if (rows * h > maxTextureSize) throw new Error(`the model's mouth interior (${count} images of ${w}x${h}) does not fit in this GPU's ${maxTextureSize}px textures`);
-  const width = tilesPerRow * w, height = rows * h;
-  const pixels = new Uint8Array(width * height * 4);
-  for (let k = 0; k < count; k++) {
-    const x0 = (k % tilesPerRow) * w, y0 = Math.floor(k / tilesPerRow) * h;
-    for (let y = 0; y < h; y++) pixels.set(interior.exemplars.subarray((k * h + y) * w * 4, (k * h + y + 1) * w * 4), ((y0 + y) * width + x0) * 4);
-  }
-  return { width, height, tilesPerRow, pixels };
+// The basis images as tiles of one atlas, biased to unsigned bytes; tiles
+// beyond P (padding to a multiple of 4) are zero.
+export function basisAtlas(tex, paramCount, maxTextureSize) {
+  const places = Math.ceil(paramCount / WEIGHTS_PER_VEC) * WEIGHTS_PER_VEC;
+  return tileAtlas({ images: tex.basis, count: paramCount, places, width: tex.width, height: tex.height, fill: 128, toByte: (v) => v + 128 },
+    maxTextureSize, 'texture basis');
 }
+
+// The interior's exemplars as tiles of one atlas.
+const interiorAtlas = (interior, maxTextureSize) =>
+  tileAtlas({ images: interior.exemplars, count: interior.count, width: interior.width, height: interior.height }, maxTextureSize, 'mouth interior');
 
 // The exemplars the interior blends for a frame's landmarks, as the C++
 // MouthInterior::choose picks them: the key (the 8 inner-lip points in the

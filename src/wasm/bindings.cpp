@@ -163,7 +163,6 @@ struct AvatarBatch {
     }
 };
 
-// The avatar channels' names, in their order: { blendshapes: [...], visemes: [...] }.
 // The mouth interior for a GPU renderer (see web/index.d.ts, Interior).
 val interiorAppearance(const mp::aam::MouthInterior& interior) {
     using mp::aam::MouthInterior;
@@ -187,6 +186,7 @@ val interiorAppearance(const mp::aam::MouthInterior& interior) {
     return out;
 }
 
+// The avatar channels' names, in their order: { blendshapes: [...], visemes: [...] }.
 val avatarChannelNames() {
     val b = val::array(), v = val::array();
     for (const char* n : mp::synth::kBlendshapeNames) b.call<void>("push", std::string(n));

@@ -22,10 +22,10 @@
 #include <unistd.h>
 
 #include <array>
-#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -147,7 +147,8 @@ Scores score(const synth::Model& m, const synth::SynthResult& r, const std::stri
     aam::AamModel withoutInterior = m.drawn();
     withoutInterior.setInterior(std::nullopt);
     const aam::PiecewiseAffineWarp& inner = aam::MouthInterior::canonicalWarp();
-    std::array<double, 2> interiorReal{}, interiorDrawn{};
+    double interiorReal = 0;
+    std::array<double, 2> interiorDrawn{};
     for (long t = 0; t < T && video.next(f); ++t) {
         if (t < first || !track.points.row(t).allFinite()) continue;
         const aam::Image frame = face::frameImage(f);
@@ -156,13 +157,14 @@ Scores score(const synth::Model& m, const synth::SynthResult& r, const std::stri
         if (std::abs(realShape[2 * 66 + 1] - realShape[2 * 62 + 1]) >= 3) {
             std::vector<uint8_t> innerMask;
             const aam::Image a = textureImage(inner, aam::MouthInterior::sample(frame, realShape, {}).texture, innerMask);
+            interiorReal += detail(a, innerMask);
             const Eigen::VectorXf c = r.params.row(4 * t + 2).transpose();
             const aam::Shape drawnShape = r.landmarks.row(4 * t + 2).transpose();
             for (int k = 0; k < 2; ++k) {
                 const aam::Image face = (k == 0 ? m.drawn() : withoutInterior).render(c);
                 const aam::Image b = textureImage(inner, aam::MouthInterior::sample(face, drawnShape, {}).texture, innerMask);
                 s.interiorPsnr[size_t(k)] += aam::psnr(a, b, innerMask);
-                interiorReal[size_t(k)] += detail(a, innerMask), interiorDrawn[size_t(k)] += detail(b, innerMask);
+                interiorDrawn[size_t(k)] += detail(b, innerMask);
             }
             ++open;
         }
@@ -182,7 +184,7 @@ Scores score(const synth::Model& m, const synth::SynthResult& r, const std::stri
     s.mouthDetail = realDetail > 0 ? drawnDetail / realDetail : 0;
     for (size_t k = 0; k < 2; ++k) {
         s.interiorPsnr[k] /= double(std::max(1L, open));
-        s.interiorDetail[k] = interiorReal[k] > 0 ? interiorDrawn[k] / interiorReal[k] : 0;
+        s.interiorDetail[k] = interiorReal > 0 ? interiorDrawn[k] / interiorReal : 0;
     }
     return s;
 }
